@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.18)
+project(rgbd_detect VERSION 0.1.0 LANGUAGES C CXX)
+
+# Object detection with RGB-D sensors after ARL-TN-0474, as LCM processes.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RGBD_BUILD_TESTS "Build the tests" ON)
+option(RGBD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RGBD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(RGBD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+# Every executable lands in build/bin, so scripts and tests find them in one place.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(Dependencies)
+include(LcmTypes)
+
+# Where the shared real data lives (tests skip when it is absent).
+set(RGBD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real RGB-D data")
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+add_subdirectory(modules)
+
+if(RGBD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,17 @@
+# rgbd_core: plain data (camera model, codecs, config) with no LCM runtime.
+add_library(rgbd_core
+  src/camera_model.cpp
+  src/compression.cpp
+  src/frame_codec.cpp
+  src/message_validation.cpp
+  src/label_codec.cpp
+  src/config.cpp)
+target_include_directories(rgbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rgbd_core PUBLIC rgbd_lcmtypes Eigen3::Eigen ${OpenCV_LIBS} CLI11::CLI11
+                      PRIVATE yaml-cpp ZLIB::ZLIB)
+target_include_directories(rgbd_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(rgbd_core PRIVATE RGBD_SOURCE_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+
+# rgbd_node: the LCM skeleton of every module's main.cpp.
+add_library(rgbd_node src/lcm_node.cpp)
+target_link_libraries(rgbd_node PUBLIC rgbd_core PkgConfig::LCM spdlog::spdlog Threads::Threads)

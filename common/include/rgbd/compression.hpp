@@ -1,0 +1,21 @@
+#pragma once
+// zlib (RFC 1950) compression of byte buffers, for depth and label images.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace rgbd {
+
+struct CodecError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Compresses `size` bytes at level 0 (store) to 9 (smallest); -1 = zlib's default (6).
+std::vector<uint8_t> zlibCompress(const uint8_t* data, size_t size, int level);
+
+/// Inflates a zlib stream that must expand to exactly `expected_size` bytes;
+/// throws CodecError naming the problem otherwise (corrupt, short or long).
+std::vector<uint8_t> zlibDecompress(const uint8_t* data, size_t size, size_t expected_size);
+
+}  // namespace rgbd

@@ -1,0 +1,30 @@
+#pragma once
+// Module configuration: CLI11 options whose values may also come from a YAML
+// file. The command line overrides the file; an unknown key in the file is an
+// error naming the key and the file.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace rgbd {
+
+/// Reads YAML for CLI11: nested maps flatten to dash-joined option names and
+/// underscores become dashes, so `mls: {search_radius: 0.03}` sets `--mls-search-radius`.
+class YamlConfig : public CLI::Config {
+ public:
+  std::string to_config(const CLI::App* app, bool default_also, bool write_description,
+                        std::string prefix) const override;
+  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override;
+};
+
+/// The folder of the project's default config files: $RGBD_CONFIG_DIR, else the source tree's config/.
+std::string configDir();
+
+/// Adds `--config FILE` (default: configDir()/<module>.yaml when it exists) and
+/// `--print-config` to `app`, reading YAML through YamlConfig.
+void enableYamlConfig(CLI::App& app, const std::string& module);
+
+/// Parses argv; on --help or an error prints the message and returns the exit
+/// code to use (>= 0); returns -1 when the program should go on.
+int parseCommandLine(CLI::App& app, int argc, char** argv);
+
+}  // namespace rgbd

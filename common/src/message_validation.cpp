@@ -1,0 +1,228 @@
+#include "rgbd/message_validation.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace rgbd {
+namespace {
+
+bool finite(float v) { return std::isfinite(v); }
+bool finite3(const float v[3]) { return finite(v[0]) && finite(v[1]) && finite(v[2]); }
+
+std::string checkImageSize(int32_t w, int32_t h, const char* what) {
+  if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide)
+    return std::string(what) + " size " + std::to_string(w) + "x" + std::to_string(h) + " is out of range 1.." +
+           std::to_string(kMaxImageSide);
+  return "";
+}
+
+std::string checkCamera(const camera_intrinsics_t& c) {
+  if (!(std::isfinite(c.fx) && c.fx > 0 && std::isfinite(c.fy) && c.fy > 0))
+    return "camera focal length is not positive";
+  if (!std::isfinite(c.cx) || !std::isfinite(c.cy)) return "camera principal point is not finite";
+  return "";
+}
+
+// Big-endian reads of the fixed prefix of an encoded message (after the 8-byte fingerprint).
+int32_t readI32(const uint8_t* p) {
+  return static_cast<int32_t>((uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | uint32_t(p[3]));
+}
+
+std::string checkBulk(const uint8_t* data, size_t size, size_t prefix, const char* type,
+                      std::initializer_list<std::pair<size_t, size_t>> count_offsets_and_element_sizes) {
+  if (size < prefix) return std::string("truncated ") + type + " (" + std::to_string(size) + " bytes)";
+  long long need = 0;
+  for (auto [offset, element_size] : count_offsets_and_element_sizes) {
+    const int32_t count = readI32(data + offset);
+    if (count < 0) return std::string(type) + " declares a negative array size " + std::to_string(count);
+    need += static_cast<long long>(count) * static_cast<long long>(element_size);
+  }
+  if (need > static_cast<long long>(size - prefix))
+    return std::string(type) + " declares " + std::to_string(need) + " bytes of arrays but carries " +
+           std::to_string(size - prefix);
+  return "";
+}
+
+}  // namespace
+
+// Offsets of the count fields in the encoding (fingerprint included); test/common checks
+// them against real encodings, so a change to a .lcm file that moves them fails a test.
+template <>
+std::string checkDeclaredSizes<frame_t>(const uint8_t* data, size_t size) {
+  return checkBulk(data, size, 74, "frame_t", {{66, 1}, {70, 1}});
+}
+template <>
+std::string checkDeclaredSizes<point_cloud_t>(const uint8_t* data, size_t size) {
+  return checkBulk(data, size, 85, "point_cloud_t", {{77, 16}, {81, 12}});
+}
+template <>
+std::string checkDeclaredSizes<segment_list_t>(const uint8_t* data, size_t size) {
+  return checkBulk(data, size, 54, "segment_list_t", {{50, 68}, {46, 1}});
+}
+template <>
+std::string checkDeclaredSizes<detection_list_t>(const uint8_t* data, size_t size) {
+  return checkBulk(data, size, 32, "detection_list_t", {{28, 61}});
+}
+template <>
+std::string checkDeclaredSizes<status_t>(const uint8_t*, size_t) {
+  return "";  // strings only: LCM checks their lengths before copying
+}
+
+std::string validate(const frame_t& m) {
+  if (auto r = checkImageSize(m.width, m.height, "frame"); !r.empty()) return r;
+  if (auto r = checkCamera(m.camera); !r.empty()) return r;
+  if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
+  if (m.utime < 0) return "negative capture time " + std::to_string(m.utime);
+  const long long pixels = static_cast<long long>(m.width) * m.height;
+  if (static_cast<size_t>(m.color_size) != m.color_data.size() ||
+      static_cast<size_t>(m.depth_size) != m.depth_data.size())
+    return "declared sizes disagree with the data";
+  switch (m.color_encoding) {
+    case frame_t::COLOR_RGB8:
+      if (m.color_size != pixels * 3)
+        return "raw colour has " + std::to_string(m.color_size) + " bytes, " + std::to_string(m.width) + "x" +
+               std::to_string(m.height) + "x3 = " + std::to_string(pixels * 3) + " expected";
+      break;
+    case frame_t::COLOR_JPEG:
+      if (m.color_size < 4 || m.color_data[0] != 0xFF || m.color_data[1] != 0xD8)
+        return "colour is not a JPEG stream";
+      break;
+    default:
+      return "unknown colour encoding " + std::to_string(m.color_encoding);
+  }
+  switch (m.depth_encoding) {
+    case frame_t::DEPTH_U16_MM:
+      if (m.depth_size != pixels * 2)
+        return "raw depth has " + std::to_string(m.depth_size) + " bytes, " + std::to_string(m.width) + "x" +
+               std::to_string(m.height) + "x2 = " + std::to_string(pixels * 2) + " expected";
+      break;
+    case frame_t::DEPTH_U16_MM_ZLIB:
+      if (m.depth_size < 2) return "zlib depth is empty";
+      break;
+    default:
+      return "unknown depth encoding " + std::to_string(m.depth_encoding);
+  }
+  return "";
+}
+
+std::string validate(const point_cloud_t& m) {
+  if (auto r = checkImageSize(m.frame_width, m.frame_height, "source frame"); !r.empty()) return r;
+  if (auto r = checkCamera(m.camera); !r.empty()) return r;
+  if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
+  if (m.filter_mode != point_cloud_t::MODE_FAST && m.filter_mode != point_cloud_t::MODE_PAPER)
+    return "unknown filter mode " + std::to_string(m.filter_mode);
+  if (m.width < 0 || m.height < 0) return "negative cloud size";
+  if (static_cast<long long>(m.width) * m.height != m.num_points)
+    return "cloud is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " but has " +
+           std::to_string(m.num_points) + " points";
+  if (m.num_normals != 0 && m.num_normals != m.num_points)
+    return "cloud has " + std::to_string(m.num_normals) + " normals for " + std::to_string(m.num_points) + " points";
+  const bool organized = m.height > 1;
+  if (organized) {
+    if (m.grid_step < 1) return "organized cloud needs grid_step >= 1, got " + std::to_string(m.grid_step);
+    const int expected_w = (m.frame_width + m.grid_step - 1) / m.grid_step;
+    const int expected_h = (m.frame_height + m.grid_step - 1) / m.grid_step;
+    if (m.width != expected_w || m.height != expected_h)
+      return "organized cloud " + std::to_string(m.width) + "x" + std::to_string(m.height) + " does not match frame " +
+             std::to_string(m.frame_width) + "x" + std::to_string(m.frame_height) + " at step " +
+             std::to_string(m.grid_step);
+  } else if (m.grid_step != 0) {
+    return "unorganized cloud must have grid_step 0, got " + std::to_string(m.grid_step);
+  }
+  for (int i = 0; i < m.num_points; ++i) {
+    const bool any_nan = std::isnan(m.x[i]) || std::isnan(m.y[i]) || std::isnan(m.z[i]);
+    if (any_nan && !organized) return "unorganized cloud has a NaN at point " + std::to_string(i);
+    if (std::isinf(m.x[i]) || std::isinf(m.y[i]) || std::isinf(m.z[i]))
+      return "point " + std::to_string(i) + " is infinite";
+    if ((static_cast<uint32_t>(m.rgb[i]) >> 24) != 0) return "colour of point " + std::to_string(i) + " is not 0x00RRGGBB";
+  }
+  for (int i = 0; i < m.num_normals; ++i) {
+    const float nx = m.normal_x[i], ny = m.normal_y[i], nz = m.normal_z[i];
+    if (std::isnan(nx) || std::isnan(ny) || std::isnan(nz)) continue;
+    const float n2 = nx * nx + ny * ny + nz * nz;
+    if (!(std::fabs(n2 - 1.0f) < 0.02f)) return "normal " + std::to_string(i) + " is not a unit vector";
+  }
+  return "";
+}
+
+std::string validate(const segment_list_t& m) {
+  if (auto r = checkImageSize(m.frame_width, m.frame_height, "source frame"); !r.empty()) return r;
+  if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
+  if (m.segment_mode != segment_list_t::MODE_FAST && m.segment_mode != segment_list_t::MODE_PAPER)
+    return "unknown segment mode " + std::to_string(m.segment_mode);
+  if (m.label_step < 1) return "label_step must be >= 1, got " + std::to_string(m.label_step);
+  if (m.label_width != (m.frame_width + m.label_step - 1) / m.label_step ||
+      m.label_height != (m.frame_height + m.label_step - 1) / m.label_step)
+    return "label image " + std::to_string(m.label_width) + "x" + std::to_string(m.label_height) +
+           " does not match frame " + std::to_string(m.frame_width) + "x" + std::to_string(m.frame_height) +
+           " at step " + std::to_string(m.label_step);
+  if (static_cast<size_t>(m.label_size) != m.label_data.size() ||
+      static_cast<size_t>(m.num_segments) != m.segments.size())
+    return "declared sizes disagree with the data";
+  switch (m.label_encoding) {
+    case segment_list_t::LABELS_U16:
+      if (m.label_size != static_cast<long long>(m.label_width) * m.label_height * 2)
+        return "raw label image has " + std::to_string(m.label_size) + " bytes, expected " +
+               std::to_string(static_cast<long long>(m.label_width) * m.label_height * 2);
+      break;
+    case segment_list_t::LABELS_U16_ZLIB:
+      if (m.label_size < 2) return "zlib label image is empty";
+      break;
+    default:
+      return "unknown label encoding " + std::to_string(m.label_encoding);
+  }
+  std::set<int32_t> ids;
+  for (const segment_t& s : m.segments) {
+    const std::string which = "segment " + std::to_string(s.id);
+    if (s.id < 1 || s.id > 65535) return "segment id " + std::to_string(s.id) + " is out of range 1..65535";
+    if (!ids.insert(s.id).second) return "segment id " + std::to_string(s.id) + " appears twice";
+    if (s.num_points < 1) return which + " has no points";
+    if (!finite3(s.centroid)) return which + " centroid is not finite";
+    if (!finite(s.radius) || s.radius < 0) return which + " radius is not a non-negative number";
+    if (!finite3(s.extent) || s.extent[0] < 0 || s.extent[1] < 0 || s.extent[2] < 0)
+      return which + " extent is not non-negative";
+    if (std::isinf(s.support_height)) return which + " support height is infinite";
+    if (!finite3(s.mean_lab)) return which + " mean colour is not finite";
+    if (s.bbox_width < 1 || s.bbox_height < 1 || s.bbox_x < 0 || s.bbox_y < 0 ||
+        static_cast<long long>(s.bbox_x) + s.bbox_width > m.frame_width ||
+        static_cast<long long>(s.bbox_y) + s.bbox_height > m.frame_height)
+      return which + " box (" + std::to_string(s.bbox_x) + "," + std::to_string(s.bbox_y) + " " +
+             std::to_string(s.bbox_width) + "x" + std::to_string(s.bbox_height) + ") lies outside the frame";
+  }
+  return "";
+}
+
+std::string validate(const detection_list_t& m) {
+  if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
+  if (static_cast<size_t>(m.num_detections) != m.detections.size()) return "declared sizes disagree with the data";
+  if (m.best < -1 || m.best >= m.num_detections)
+    return "best index " + std::to_string(m.best) + " is outside -1.." + std::to_string(m.num_detections - 1);
+  for (size_t i = 0; i < m.detections.size(); ++i) {
+    const detection_t& d = m.detections[i];
+    const std::string which = "detection " + std::to_string(i);
+    if (d.method < detection_t::METHOD_IMAGE_ONLY || d.method > kLastDetectionMethod)
+      return which + " has unknown method " + std::to_string(d.method);
+    if (d.segment_id < 0) return which + " has a negative segment id";
+    if (!finite(d.score) || !finite(d.hog_score) || !finite(d.size_weight) || !finite(d.prototype_scale))
+      return which + " has a score that is not finite";
+    if (d.size_weight < 0 || d.size_weight > 1.0f + 1e-6f) return which + " size weight is outside [0, 1]";
+    if (d.box_width < 1 || d.box_height < 1) return which + " box is empty";
+    if (!finite(d.center_u) || !finite(d.center_v)) return which + " centre is not finite";
+    if (d.prototype < 0) return which + " has a negative prototype index";
+  }
+  return "";
+}
+
+std::string validate(const status_t& m) {
+  if (m.module.empty()) return "status without a module name";
+  if (m.state < status_t::STATE_OK || m.state > status_t::STATE_STOPPING)
+    return "unknown module state " + std::to_string(m.state);
+  for (float v : {m.input_hz, m.output_hz, m.latency_ms, m.latency_max_ms, m.age_ms})
+    if (!finite(v) || v < 0) return "status of " + m.module + " has a rate or latency that is not a non-negative number";
+  if (m.received < 0 || m.published < 0 || m.dropped < 0 || m.rejected < 0)
+    return "status of " + m.module + " has a negative counter";
+  return "";
+}
+
+}  // namespace rgbd

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test support shared by every test folder: where the real data lives, how to
+# run processes inside a private network namespace.
+add_library(rgbd_testing STATIC support/test_support.cpp)
+target_include_directories(rgbd_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(rgbd_testing PUBLIC GTest::gtest rgbd_core)
+target_compile_definitions(rgbd_testing PRIVATE
+  RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}"
+  RGBD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  RGBD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  RGBD_LCMTYPES_JAR="${RGBD_LCMTYPES_JAR}")
+
+# rgbd_add_test(NAME name SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
+function(rgbd_add_test)
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE rgbd_testing GTest::gtest_main ${ARG_LIBS})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" SKIP_REGULAR_EXPRESSION "\\\\[  SKIPPED \\\\]")
+endfunction()
+
+file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(child ${children})
+  if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()

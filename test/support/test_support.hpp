@@ -1,0 +1,63 @@
+#pragma once
+// Shared helpers for the tests: the real data folder, the build's programs,
+// temporary folders, and processes run inside a private network namespace.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace rgbd::testing {
+
+/// ../shared/data (or $RGBD_SHARED_DATA); "" when absent.
+std::string sharedDataDir();
+/// The path of a file under the shared data folder; "" when it or the folder is absent.
+std::string sharedDataFile(const std::string& relative);
+/// build/bin, where every program of the project lands.
+std::string binDir();
+std::string sourceDir();
+/// The jar of the project's LCM types ("" when no JDK was found at build time).
+std::string lcmTypesJar();
+
+/// Why a private network namespace cannot be made here ("" when it can): needs root and unshare.
+std::string netnsUnavailableReason();
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs `script` with /bin/sh and returns its exit code and output.
+CommandResult runShell(const std::string& script);
+
+/// Runs `script` inside a fresh network namespace whose only interface is
+/// loopback, with multicast routed to it: udpm traffic never leaves the machine.
+CommandResult runInPrivateNetwork(const std::string& script);
+
+/// A temporary folder removed at the end of the scope.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string str() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string readFile(const std::string& path);
+
+}  // namespace rgbd::testing
+
+/// Skips the test, saying why, when the shared data file is absent.
+#define RGBD_REQUIRE_SHARED_DATA(var, relative)                                                    \
+  const std::string var = ::rgbd::testing::sharedDataFile(relative);                               \
+  if (var.empty()) GTEST_SKIP() << "shared data '" << (relative) << "' is absent (looked in "       \
+                                << ::rgbd::testing::sharedDataDir() << "; set RGBD_SHARED_DATA)"
+
+/// Skips the test, saying why, when no private network namespace can be made.
+#define RGBD_REQUIRE_NETNS()                                                      \
+  do {                                                                            \
+    const std::string why_ = ::rgbd::testing::netnsUnavailableReason();          \
+    if (!why_.empty()) GTEST_SKIP() << "needs a private network namespace: " << why_; \
+  } while (0)

@@ -6,6 +6,7 @@ add_library(rgbd_core
   src/message_validation.cpp
   src/label_codec.cpp
   src/segmentation.cpp
+  src/sequence_folder.cpp
   src/config.cpp)
 target_include_directories(rgbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_core PUBLIC rgbd_lcmtypes Eigen3::Eigen ${OpenCV_LIBS} CLI11::CLI11

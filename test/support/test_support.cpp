@@ -10,7 +10,7 @@
 #include <random>
 #include <sstream>
 
-namespace rgbd::testing {
+namespace rgbd::test {
 
 std::string sharedDataDir() {
   std::string dir = RGBD_SHARED_DATA_DIR;
@@ -74,4 +74,4 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-}  // namespace rgbd::testing
+}  // namespace rgbd::test

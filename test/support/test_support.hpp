@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-namespace rgbd::testing {
+namespace rgbd::test {
 
 /// ../shared/data (or $RGBD_SHARED_DATA); "" when absent.
 std::string sharedDataDir();
@@ -47,17 +47,17 @@ class TempDir {
 
 std::string readFile(const std::string& path);
 
-}  // namespace rgbd::testing
+}  // namespace rgbd::test
 
 /// Skips the test, saying why, when the shared data file is absent.
 #define RGBD_REQUIRE_SHARED_DATA(var, relative)                                                    \
-  const std::string var = ::rgbd::testing::sharedDataFile(relative);                               \
+  const std::string var = ::rgbd::test::sharedDataFile(relative);                               \
   if (var.empty()) GTEST_SKIP() << "shared data '" << (relative) << "' is absent (looked in "       \
-                                << ::rgbd::testing::sharedDataDir() << "; set RGBD_SHARED_DATA)"
+                                << ::rgbd::test::sharedDataDir() << "; set RGBD_SHARED_DATA)"
 
 /// Skips the test, saying why, when no private network namespace can be made.
 #define RGBD_REQUIRE_NETNS()                                                      \
   do {                                                                            \
-    const std::string why_ = ::rgbd::testing::netnsUnavailableReason();          \
+    const std::string why_ = ::rgbd::test::netnsUnavailableReason();          \
     if (!why_.empty()) GTEST_SKIP() << "needs a private network namespace: " << why_; \
   } while (0)

@@ -1,0 +1,224 @@
+// Every message type: a good message passes; truncated, wrong-size and
+// unknown-enum variants are rejected with a reason, never a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rgbd/frame_codec.hpp"
+#include "rgbd/message_validation.hpp"
+#include "rgbd/segmentation.hpp"
+#include "test_messages.hpp"
+
+using namespace rgbd;
+using namespace rgbd::test;
+
+namespace {
+
+template <class T>
+std::vector<uint8_t> encode(const T& msg) {
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+
+template <class T>
+std::string decodeReason(const std::vector<uint8_t>& buf) {
+  T out;
+  return decodeAndValidate(buf.data(), buf.size(), out);
+}
+
+// Overwrites the big-endian int32 at `offset` of an encoding.
+void poke32(std::vector<uint8_t>& buf, size_t offset, int32_t value) {
+  for (int i = 0; i < 4; ++i) buf[offset + i] = static_cast<uint8_t>(static_cast<uint32_t>(value) >> (24 - 8 * i));
+}
+
+int32_t peek32(const std::vector<uint8_t>& buf, size_t offset) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v = (v << 8) | buf[offset + i];
+  return static_cast<int32_t>(v);
+}
+
+template <class T>
+void expectTruncationsRejected(const T& good) {
+  const std::vector<uint8_t> buf = encode(good);
+  ASSERT_EQ(decodeReason<T>(buf), "");
+  for (size_t cut : {size_t(0), size_t(4), size_t(9), buf.size() / 3, buf.size() / 2, buf.size() - 1}) {
+    std::vector<uint8_t> shorter(buf.begin(), buf.begin() + static_cast<long>(cut));
+    EXPECT_NE(decodeReason<T>(shorter), "") << T::getTypeName() << " cut to " << cut << " bytes";
+  }
+  std::vector<uint8_t> longer = buf;
+  longer.push_back(0);
+  EXPECT_NE(decodeReason<T>(longer), "") << T::getTypeName() << " with a trailing byte";
+}
+
+}  // namespace
+
+TEST(Validation, GoodMessagesOfEveryTypePass) {
+  EXPECT_EQ(validate(makeFrame(64, 48, true)), "");
+  EXPECT_EQ(validate(makeFrame(64, 48, false)), "");
+  EXPECT_EQ(validate(makeCloud()), "");
+  EXPECT_EQ(validate(makeSegments()), "");
+  EXPECT_EQ(validate(makeDetections()), "");
+  EXPECT_EQ(validate(makeStatus()), "");
+}
+
+TEST(Validation, TruncatedMessagesAreRejected) {
+  expectTruncationsRejected(makeFrame(64, 48, true));
+  expectTruncationsRejected(makeCloud());
+  expectTruncationsRejected(makeSegments());
+  expectTruncationsRejected(makeDetections());
+  expectTruncationsRejected(makeStatus());
+}
+
+TEST(Validation, WrongFingerprintIsRejected) {
+  const std::vector<uint8_t> buf = encode(makeStatus());
+  const std::string reason = decodeReason<frame_t>(buf);
+  EXPECT_NE(reason.find("fingerprint"), std::string::npos) << reason;
+}
+
+// The offsets checkDeclaredSizes reads must be where the encoder writes the counts.
+TEST(Validation, DeclaredSizeOffsetsMatchTheEncoding) {
+  const auto frame = encode(makeFrame(64, 48, false));
+  EXPECT_EQ(peek32(frame, 66), 64 * 48 * 3);
+  EXPECT_EQ(peek32(frame, 70), 64 * 48 * 2);
+  const point_cloud_t cloud = makeCloud();
+  const auto cloud_buf = encode(cloud);
+  EXPECT_EQ(peek32(cloud_buf, 77), cloud.num_points);
+  EXPECT_EQ(peek32(cloud_buf, 81), cloud.num_normals);
+  const segment_list_t seg = makeSegments();
+  const auto seg_buf = encode(seg);
+  EXPECT_EQ(peek32(seg_buf, 46), seg.label_size);
+  EXPECT_EQ(peek32(seg_buf, 50), seg.num_segments);
+  EXPECT_EQ(segment_t()._getEncodedSizeNoHash(), 68);
+  const detection_list_t det = makeDetections();
+  EXPECT_EQ(peek32(encode(det), 28), det.num_detections);
+  EXPECT_EQ(detection_t()._getEncodedSizeNoHash(), 61);
+}
+
+TEST(Validation, HugeOrNegativeDeclaredSizesAreRejectedBeforeAllocation) {
+  auto frame = encode(makeFrame(64, 48, false));
+  poke32(frame, 66, 2000000000);
+  EXPECT_NE(decodeReason<frame_t>(frame).find("declares"), std::string::npos);
+  poke32(frame, 66, -5);
+  EXPECT_NE(decodeReason<frame_t>(frame).find("negative"), std::string::npos);
+  auto cloud = encode(makeCloud());
+  poke32(cloud, 77, 1 << 30);
+  EXPECT_NE(decodeReason<point_cloud_t>(cloud), "");
+  auto seg = encode(makeSegments());
+  poke32(seg, 50, 100000000);
+  EXPECT_NE(decodeReason<segment_list_t>(seg), "");
+  auto det = encode(makeDetections());
+  poke32(det, 28, -1);
+  EXPECT_NE(decodeReason<detection_list_t>(det), "");
+}
+
+TEST(Validation, FrameWrongSizesAndUnknownEnums) {
+  frame_t m = makeFrame(64, 48, false);
+  m.width = 65;  // raw colour no longer width*height*3
+  EXPECT_NE(validate(m).find("raw colour"), std::string::npos) << validate(m);
+  m = makeFrame(64, 48, false);
+  m.color_encoding = 7;
+  EXPECT_NE(validate(m).find("unknown colour encoding 7"), std::string::npos);
+  m = makeFrame(64, 48, false);
+  m.depth_encoding = -1;
+  EXPECT_NE(validate(m).find("unknown depth encoding"), std::string::npos);
+  m = makeFrame(64, 48, false);
+  m.camera.fx = 0;
+  EXPECT_NE(validate(m).find("focal"), std::string::npos);
+  m = makeFrame(64, 48, false);
+  m.width = 0;
+  EXPECT_NE(validate(m), "");
+  m = makeFrame(64, 48, true);
+  m.color_data[0] = 0;  // not a JPEG
+  EXPECT_NE(validate(m).find("JPEG"), std::string::npos);
+}
+
+TEST(Validation, CloudWrongSizesAndUnknownEnums) {
+  point_cloud_t m = makeCloud();
+  m.width += 1;
+  EXPECT_NE(validate(m), "");
+  m = makeCloud();
+  m.filter_mode = 9;
+  EXPECT_NE(validate(m).find("unknown filter mode"), std::string::npos);
+  m = makeCloud();
+  m.normal_x[0] = 3.0f;
+  EXPECT_NE(validate(m).find("unit"), std::string::npos);
+  m = makeCloud();
+  m.height = 1;
+  m.width = m.num_points;
+  m.grid_step = 0;
+  m.x[3] = std::nanf("");
+  EXPECT_NE(validate(m).find("NaN"), std::string::npos);
+}
+
+TEST(Validation, SegmentsWrongSizesAndUnknownEnums) {
+  segment_list_t m = makeSegments();
+  m.segments[0].bbox_x = m.frame_width - 1;  // box now runs off the frame
+  EXPECT_NE(validate(m).find("outside"), std::string::npos);
+  m = makeSegments();
+  m.label_encoding = 5;
+  EXPECT_NE(validate(m).find("unknown label encoding"), std::string::npos);
+  m = makeSegments();
+  m.segment_mode = 3;
+  EXPECT_NE(validate(m).find("unknown segment mode"), std::string::npos);
+  m = makeSegments();
+  m.segments[1].id = m.segments[0].id;
+  EXPECT_NE(validate(m).find("twice"), std::string::npos);
+  m = makeSegments();
+  m.segments[0].radius = std::nanf("");
+  EXPECT_NE(validate(m), "");
+  m = makeSegments();
+  m.label_width = 3;
+  EXPECT_NE(validate(m), "");
+}
+
+TEST(Validation, DetectionsWrongSizesAndUnknownEnums) {
+  detection_list_t m = makeDetections();
+  m.best = m.num_detections;
+  EXPECT_NE(validate(m).find("best index"), std::string::npos);
+  m = makeDetections();
+  m.detections[0].method = 42;
+  EXPECT_NE(validate(m).find("unknown method"), std::string::npos);
+  m = makeDetections();
+  m.detections[0].score = std::nanf("");
+  EXPECT_NE(validate(m), "");
+  m = makeDetections();
+  m.detections[0].box_width = 0;
+  EXPECT_NE(validate(m), "");
+}
+
+TEST(Validation, StatusUnknownStateAndNegativeCounters) {
+  status_t m = makeStatus();
+  m.state = 11;
+  EXPECT_NE(validate(m).find("unknown module state"), std::string::npos);
+  m = makeStatus();
+  m.dropped = -1;
+  EXPECT_NE(validate(m), "");
+  m = makeStatus();
+  m.module = "";
+  EXPECT_NE(validate(m), "");
+}
+
+TEST(Validation, RandomBytesNeverCrashTheDecoders) {
+  std::mt19937 rng(7);
+  int rejected = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Random payloads behind each real fingerprint reach the field decoders.
+    std::vector<uint8_t> buf(8 + rng() % 200);
+    for (auto& b : buf) b = static_cast<uint8_t>(rng());
+    const int64_t hashes[] = {frame_t::getHash(), point_cloud_t::getHash(), segment_list_t::getHash(),
+                              detection_list_t::getHash(), status_t::getHash()};
+    const int64_t h = hashes[trial % 5];
+    for (int i = 0; i < 8; ++i) buf[i] = static_cast<uint8_t>(static_cast<uint64_t>(h) >> (56 - 8 * i));
+    std::string r;
+    switch (trial % 5) {
+      case 0: r = decodeReason<frame_t>(buf); break;
+      case 1: r = decodeReason<point_cloud_t>(buf); break;
+      case 2: r = decodeReason<segment_list_t>(buf); break;
+      case 3: r = decodeReason<detection_list_t>(buf); break;
+      default: r = decodeReason<status_t>(buf); break;
+    }
+    rejected += !r.empty();
+  }
+  EXPECT_EQ(rejected, 2000);
+}

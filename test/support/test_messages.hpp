@@ -1,0 +1,116 @@
+#pragma once
+// Small valid messages of every type, for tests and the test publisher.
+#include <cmath>
+#include <random>
+
+#include "rgbd/frame_codec.hpp"
+#include "rgbd/message_validation.hpp"
+#include "rgbd/segmentation.hpp"
+
+namespace rgbd::test {
+
+/// A width x height frame of a colour ramp and a depth slope (near 1 m).
+inline RgbdFrame makeRgbdFrame(int width, int height, int64_t seq = 1) {
+  RgbdFrame f;
+  f.color = cv::Mat(height, width, CV_8UC3);
+  f.depth = cv::Mat(height, width, CV_16UC1);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      f.color.at<cv::Vec3b>(v, u) = {static_cast<uchar>(u), static_cast<uchar>(v), static_cast<uchar>(u ^ v)};
+      f.depth.at<uint16_t>(v, u) = static_cast<uint16_t>(1000 + u + 2 * v);
+    }
+  f.camera.width = width;
+  f.camera.height = height;
+  f.camera.cx = (width - 1) / 2.0;
+  f.camera.cy = (height - 1) / 2.0;
+  f.seq = seq;
+  f.utime = 1700000000000000 + seq * 33333;
+  f.source = "test";
+  return f;
+}
+
+inline frame_t makeFrame(int width, int height, bool compressed, int64_t seq = 1) {
+  FrameEncoding enc;
+  enc.color = compressed ? ColorEncoding::kJpeg : ColorEncoding::kRaw;
+  enc.depth = compressed ? DepthEncoding::kZlib : DepthEncoding::kRaw;
+  return encodeFrame(makeRgbdFrame(width, height, seq), enc);
+}
+
+/// An organized 8x6 cloud of a frame 16x12 at grid step 2, normals toward the camera.
+inline point_cloud_t makeCloud() {
+  point_cloud_t m;
+  m.utime = 1700000000000000;
+  m.seq = 1;
+  m.frame_width = 16;
+  m.frame_height = 12;
+  m.camera = CameraModel().toMessage();
+  m.width = 8;
+  m.height = 6;
+  m.grid_step = 2;
+  m.filter_mode = point_cloud_t::MODE_FAST;
+  m.num_points = m.num_normals = 48;
+  for (int i = 0; i < 48; ++i) {
+    m.x.push_back(0.01f * (i % 8));
+    m.y.push_back(0.01f * (i / 8));
+    m.z.push_back(i == 5 ? std::nanf("") : 1.0f);
+    m.rgb.push_back(0x00102030);
+    m.normal_x.push_back(0.0f);
+    m.normal_y.push_back(0.0f);
+    m.normal_z.push_back(-1.0f);
+  }
+  return m;
+}
+
+inline segment_list_t makeSegments() {
+  Segmentation s;
+  s.utime = 1700000000000000;
+  s.seq = 1;
+  s.frame_width = 64;
+  s.frame_height = 48;
+  s.label_step = 1;
+  s.labels = cv::Mat::zeros(48, 64, CV_16UC1);
+  for (int id = 1; id <= 2; ++id) {
+    Segment seg;
+    seg.id = id;
+    seg.num_points = 100;
+    seg.centroid = {0.1f * id, 0.0f, 1.5f};
+    seg.radius = 0.2f;
+    seg.extent = {0.3f, 0.2f, 0.1f};
+    seg.bbox = {10 * id, 10, 10, 10};
+    seg.mean_lab = {50, 10, -10};
+    s.labels(seg.bbox).setTo(id);
+    s.segments.push_back(seg);
+  }
+  return toMessage(s);
+}
+
+inline detection_list_t makeDetections() {
+  DetectionList list;
+  list.utime = 1700000000000000;
+  list.seq = 1;
+  for (int i = 0; i < 3; ++i) {
+    Detection d;
+    d.segment_id = i + 1;
+    d.method = DetectionMethod::kMultiScale;
+    d.hog_score = 0.5f + 0.1f * i;
+    d.size_weight = 0.9f;
+    d.score = d.hog_score * d.size_weight;
+    d.box = {10 * i, 5, 30, 40};
+    d.centroid = {0.0f, 0.0f, 2.0f};
+    list.detections.push_back(d);
+  }
+  list.best = 2;
+  return toMessage(list);
+}
+
+inline status_t makeStatus() {
+  status_t s{};
+  s.utime = 1700000000000000;
+  s.pid = 1;
+  s.state = status_t::STATE_OK;
+  s.module = "test";
+  s.host = "here";
+  return s;
+}
+
+}  // namespace rgbd::test

@@ -1,0 +1,22 @@
+# segmenter (report 3.2). Keys are the program's long options ('_' or '-').
+mode: fast                  # fast: organized grid + plane removal + merging; paper: k-d tree + union-find
+distance_threshold: 0.015   # metres between joined neighbours (fast: times max(1, z^2), Kinect noise grows with z^2)
+normal_dot_threshold: 0.93  # minimum dot product of joined unit normals (0.93 ~ 21 degrees)
+lab_threshold: 18           # maximum CIE76 Lab distance (Delta E) of joined neighbours
+min_points: 40              # cloud points; smaller segments are dropped
+max_points: 0               # cloud points; larger segments are dropped (0 = no limit)
+# fast mode: plane removal (RANSAC)
+remove_planes: true
+plane_min_area: 0.12        # square metres; smaller planes stay (an object's face)
+plane_distance: 0.012       # metres from the plane at 1 m (times max(1, z^2))
+plane_angle: 20             # degrees between a point's normal and the plane's
+max_planes: 4
+plane_iterations: 200       # RANSAC hypotheses per plane
+# fast mode: merging adjacent segments (report 5.3)
+merge: true
+merge_min_edges: 6          # grid edges of continuous shared boundary needed
+merge_min_continuity: 0.5   # fraction of the shared boundary that is continuous
+merge_max_concave: 0.3      # largest fraction of concave edges (a concave crease separates objects)
+concavity_tolerance: 0.05   # (n_p-n_q).(p-q)/|p-q| below minus this is concave
+# paper mode
+splat_size: 0.01            # metres covered by one cloud point in the label image (the voxel leaf)

@@ -1,0 +1,291 @@
+#include "rgbd/cloud_filter/cloud_filter.hpp"
+
+#include <pcl/filters/filter.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "rgbd/config.hpp"
+
+namespace rgbd {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+void setInvalid(CloudPoint& p) {
+  p.x = p.y = p.z = kNaN;
+  p.normal_x = p.normal_y = p.normal_z = kNaN;
+  p.curvature = kNaN;
+  p.rgba = 0;
+}
+
+uint32_t packRgb(const cv::Vec3b& rgb) { return (uint32_t(rgb[0]) << 16) | (uint32_t(rgb[1]) << 8) | uint32_t(rgb[2]); }
+
+bool finitePoint(const CloudPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+}  // namespace
+
+std::string CloudFilterParams::problem() const {
+  auto finite_pos = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!finite_pos(min_depth) && min_depth != 0) return "min_depth must be >= 0 metres, got " + std::to_string(min_depth);
+  if (!finite_pos(max_depth) || max_depth <= min_depth)
+    return "max_depth must be finite and above min_depth, got " + std::to_string(max_depth);
+  if (grid_step < 1 || grid_step > 64) return "grid_step must be in 1..64, got " + std::to_string(grid_step);
+  if (smooth_radius < 0 || smooth_radius > 10) return "smooth_radius must be in 0..10, got " + std::to_string(smooth_radius);
+  if (!finite_pos(discontinuity) || discontinuity > 1)
+    return "discontinuity must be in (0, 1] (fraction of depth), got " + std::to_string(discontinuity);
+  if (normal_radius < 1 || normal_radius > 20) return "normal_radius must be in 1..20, got " + std::to_string(normal_radius);
+  if (!(voxel_leaf == 0 || (finite_pos(voxel_leaf) && voxel_leaf >= 0.001 && voxel_leaf <= 1)))
+    return "voxel_leaf must be 0 (off) or in [0.001, 1] metres, got " + std::to_string(voxel_leaf);
+  if (!finite_pos(mls_radius) || mls_radius > 1) return "mls_radius must be in (0, 1] metres, got " + std::to_string(mls_radius);
+  if (mls_order < 0 || mls_order > 5) return "mls_order must be in 0..5, got " + std::to_string(mls_order);
+  return "";
+}
+
+void addCloudFilterOptions(CLI::App& app, CloudFilterParams& p, const std::string& prefix) {
+  auto name = [&](const char* n) { return "--" + prefix + n; };
+  app.add_option_function<std::string>(
+         name("mode"), [&p](const std::string& m) { p.paper_mode = (m == "paper"); },
+         "fast (organized, ms per frame) or paper (VoxelGrid + MovingLeastSquares, ~1 s per frame)")
+      ->check(CLI::IsMember({"fast", "paper"}))
+      ->default_str("fast");
+  app.add_option(name("min-depth"), p.min_depth, "metres; nearer points are dropped")->capture_default_str();
+  app.add_option(name("max-depth"), p.max_depth, "metres; farther points are dropped")->capture_default_str();
+  app.add_option(name("grid-step"), p.grid_step,
+                 "fast: frame pixels per cloud point (1 = full 640x480, an 8.6 MB message: too big for udpm)")
+      ->capture_default_str();
+  app.add_option(name("smooth-radius"), p.smooth_radius, "fast: depth smoothing half-window, grid pixels (0 = off)")
+      ->capture_default_str();
+  app.add_option(name("discontinuity"), p.discontinuity,
+                 "fast: a depth jump above this fraction of depth separates surfaces (smoothing, normals)")
+      ->capture_default_str();
+  app.add_option(name("normal-radius"), p.normal_radius, "fast: grid pixels spanned by a normal's tangents")
+      ->capture_default_str();
+  app.add_option(name("voxel-leaf"), p.voxel_leaf, "paper: VoxelGrid leaf size, metres (0 = off)")->capture_default_str();
+  app.add_option(name("mls-radius"), p.mls_radius, "paper: MovingLeastSquares search radius, metres")
+      ->capture_default_str();
+  app.add_option(name("mls-order"), p.mls_order, "paper: MovingLeastSquares polynomial order")->capture_default_str();
+}
+
+CloudFilterParams loadCloudFilterParams(const std::string& yaml_file) {
+  CloudFilterParams params;
+  CLI::App app("cloud-filter config");
+  addCloudFilterOptions(app, params);
+  app.config_formatter(std::make_shared<YamlConfig>());
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.set_config("--config", yaml_file, "", true);
+  try {
+    app.parse(std::vector<std::string>{});
+  } catch (const CLI::ParseError& e) {
+    throw std::runtime_error(yaml_file + ": " + e.what());
+  }
+  return params;
+}
+
+CloudFilter::CloudFilter(const CloudFilterParams& params) : params_(params) {
+  if (const std::string why = params_.problem(); !why.empty()) throw std::invalid_argument("cloud-filter: " + why);
+}
+
+FilteredCloud CloudFilter::compute(const RgbdFrame& frame) const {
+  if (!frame.depth.empty() && !frame.color.empty() && frame.depth.size() != frame.color.size())
+    throw std::invalid_argument("colour and depth images differ in size");
+  if (!frame.depth.empty() && frame.depth.type() != CV_16UC1) throw std::invalid_argument("depth must be CV_16UC1 mm");
+  if (!frame.color.empty() && frame.color.type() != CV_8UC3) throw std::invalid_argument("colour must be CV_8UC3 RGB");
+  if (const std::string why = frame.camera.problem(); !why.empty()) throw std::invalid_argument("camera: " + why);
+  return params_.paper_mode ? computePaper(frame) : computeFast(frame);
+}
+
+FilteredCloud CloudFilter::computeFast(const RgbdFrame& frame) const {
+  FilteredCloud out;
+  out.camera = frame.camera;
+  out.frame_width = frame.depth.cols;
+  out.frame_height = frame.depth.rows;
+  out.utime = frame.utime;
+  out.seq = frame.seq;
+  out.paper_mode = false;
+  out.grid_step = params_.grid_step;
+  if (frame.depth.empty()) {
+    out.grid_step = 0;
+    return out;
+  }
+  const int step = params_.grid_step;
+  const int gw = (frame.depth.cols + step - 1) / step;
+  const int gh = (frame.depth.rows + step - 1) / step;
+  // Depth on the grid, metres; NaN = none.
+  std::vector<float> z(static_cast<size_t>(gw) * gh, kNaN);
+  const float zmin = static_cast<float>(params_.min_depth), zmax = static_cast<float>(params_.max_depth);
+  for (int r = 0; r < gh; ++r) {
+    const uint16_t* row = frame.depth.ptr<uint16_t>(r * step);
+    for (int c = 0; c < gw; ++c) {
+      const float d = row[c * step] * 0.001f;
+      if (d > 0 && d >= zmin && d <= zmax) z[r * gw + c] = d;
+    }
+  }
+  // Smoothing across continuous surfaces only: a neighbour joins the mean
+  // when its depth is within discontinuity * z, so object edges stay sharp.
+  std::vector<float> zs = z;
+  const int k = params_.smooth_radius;
+  const float disc = static_cast<float>(params_.discontinuity);
+  if (k > 0) {
+    for (int r = 0; r < gh; ++r) {
+      for (int c = 0; c < gw; ++c) {
+        const float z0 = z[r * gw + c];
+        if (!std::isfinite(z0)) continue;
+        const float tol = disc * z0;
+        float sum = 0;
+        int n = 0;
+        for (int dr = std::max(-k, -r); dr <= k && r + dr < gh; ++dr) {
+          const float* zr = &z[(r + dr) * gw];
+          for (int dc = std::max(-k, -c); dc <= k && c + dc < gw; ++dc) {
+            const float zn = zr[c + dc];
+            if (std::fabs(zn - z0) <= tol) {  // false for NaN
+              sum += zn;
+              ++n;
+            }
+          }
+        }
+        zs[r * gw + c] = sum / n;
+      }
+    }
+  }
+  out.cloud->width = gw;
+  out.cloud->height = gh;
+  out.cloud->is_dense = false;
+  out.cloud->points.resize(static_cast<size_t>(gw) * gh);
+  const bool has_color = !frame.color.empty();
+  for (int r = 0; r < gh; ++r) {
+    for (int c = 0; c < gw; ++c) {
+      CloudPoint& p = out.cloud->points[r * gw + c];
+      const float d = zs[r * gw + c];
+      if (!std::isfinite(d)) {
+        setInvalid(p);
+        continue;
+      }
+      const Eigen::Vector3f xyz = frame.camera.backProject(c * step, r * step, d);
+      p.x = xyz.x();
+      p.y = xyz.y();
+      p.z = xyz.z();
+      p.rgba = has_color ? packRgb(frame.color.at<cv::Vec3b>(r * step, c * step)) : 0x808080u;
+    }
+  }
+  computeOrganizedNormals(*out.cloud, params_.normal_radius, params_.discontinuity);
+  return out;
+}
+
+void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity) {
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  const float disc = static_cast<float>(discontinuity);
+  auto at = [&](int c, int r) -> const CloudPoint& { return cloud.points[r * w + c]; };
+  // The farthest neighbour up to `radius` away along (dc, dr) on the same surface as p.
+  auto reach = [&](const CloudPoint& p, int c, int r, int dc, int dr) -> const CloudPoint* {
+    for (int s = radius; s >= 1; --s) {
+      const int cc = c + dc * s, rr = r + dr * s;
+      if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
+      const CloudPoint& q = at(cc, rr);
+      if (std::fabs(q.z - p.z) <= disc * p.z * s) return &q;  // false for NaN
+    }
+    return nullptr;
+  };
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      CloudPoint& p = cloud.points[r * w + c];
+      p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
+      if (!finitePoint(p)) continue;
+      const CloudPoint* right = reach(p, c, r, 1, 0);
+      const CloudPoint* left = reach(p, c, r, -1, 0);
+      const CloudPoint* down = reach(p, c, r, 0, 1);
+      const CloudPoint* up = reach(p, c, r, 0, -1);
+      if ((!right && !left) || (!down && !up)) continue;
+      const Eigen::Vector3f pc = p.getVector3fMap();
+      const Eigen::Vector3f du = (right ? right->getVector3fMap() : pc) - (left ? left->getVector3fMap() : pc);
+      const Eigen::Vector3f dv = (down ? down->getVector3fMap() : pc) - (up ? up->getVector3fMap() : pc);
+      Eigen::Vector3f n = du.cross(dv);
+      const float len = n.norm();
+      if (!(len > 0)) continue;
+      n /= len;
+      if (n.dot(pc) > 0) n = -n;  // toward the camera
+      p.normal_x = n.x();
+      p.normal_y = n.y();
+      p.normal_z = n.z();
+      p.curvature = 0;
+    }
+  }
+}
+
+FilteredCloud CloudFilter::computePaper(const RgbdFrame& frame) const {
+  FilteredCloud out;
+  out.camera = frame.camera;
+  out.frame_width = frame.depth.cols;
+  out.frame_height = frame.depth.rows;
+  out.utime = frame.utime;
+  out.seq = frame.seq;
+  out.paper_mode = true;
+  out.grid_step = 0;
+  out.cloud->height = 1;
+  out.cloud->is_dense = true;
+  if (frame.depth.empty()) return out;
+  // Back-project every valid pixel (invalid ones are never added, so MLS sees no NaN).
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr raw(new pcl::PointCloud<pcl::PointXYZRGB>);
+  raw->reserve(static_cast<size_t>(frame.depth.total()));
+  const bool has_color = !frame.color.empty();
+  for (int r = 0; r < frame.depth.rows; ++r) {
+    const uint16_t* row = frame.depth.ptr<uint16_t>(r);
+    for (int c = 0; c < frame.depth.cols; ++c) {
+      const float d = row[c] * 0.001f;
+      if (!(d > 0) || d < params_.min_depth || d > params_.max_depth) continue;
+      const Eigen::Vector3f xyz = frame.camera.backProject(c, r, d);
+      pcl::PointXYZRGB q;
+      q.x = xyz.x();
+      q.y = xyz.y();
+      q.z = xyz.z();
+      q.rgba = has_color ? packRgb(frame.color.at<cv::Vec3b>(r, c)) : 0x808080u;
+      raw->push_back(q);
+    }
+  }
+  raw->width = static_cast<uint32_t>(raw->size());
+  raw->height = 1;
+  raw->is_dense = true;
+  if (raw->empty()) return out;
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr voxels = raw;
+  if (params_.voxel_leaf > 0) {
+    voxels.reset(new pcl::PointCloud<pcl::PointXYZRGB>);
+    pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+    const float leaf = static_cast<float>(params_.voxel_leaf);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.setInputCloud(raw);
+    grid.filter(*voxels);
+  }
+  if (voxels->size() < 3) return out;
+  pcl::MovingLeastSquares<pcl::PointXYZRGB, CloudPoint> mls;
+  mls.setInputCloud(voxels);
+  mls.setSearchMethod(pcl::search::KdTree<pcl::PointXYZRGB>::Ptr(new pcl::search::KdTree<pcl::PointXYZRGB>));
+  mls.setSearchRadius(params_.mls_radius);
+  mls.setPolynomialOrder(params_.mls_order);
+  mls.setComputeNormals(true);
+  Cloud smoothed;
+  mls.process(smoothed);
+  // MLS leaves points whose neighbourhood was too small out or as NaN; keep finite ones only.
+  out.cloud->points.reserve(smoothed.size());
+  for (CloudPoint p : smoothed.points) {
+    if (!finitePoint(p)) continue;
+    const Eigen::Vector3f n(p.normal_x, p.normal_y, p.normal_z);
+    if (!n.allFinite()) {
+      p.normal_x = p.normal_y = p.normal_z = kNaN;
+    } else if (n.dot(p.getVector3fMap()) > 0) {
+      p.normal_x = -p.normal_x;
+      p.normal_y = -p.normal_y;
+      p.normal_z = -p.normal_z;
+    }
+    out.cloud->points.push_back(p);
+  }
+  out.cloud->width = static_cast<uint32_t>(out.cloud->size());
+  out.cloud->height = 1;
+  return out;
+}
+
+}  // namespace rgbd

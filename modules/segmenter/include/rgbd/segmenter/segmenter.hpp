@@ -1,0 +1,90 @@
+#pragma once
+// Connected-components segmentation of a filtered cloud (report section 3.2):
+// two points are joined when they are close, their normals agree and their
+// CIE L*a*b* colours are near; components under a minimum size are dropped.
+//  - fast (default): on the organized grid (4-neighbours), after removing
+//    large planes (floor, walls, table tops), then merging adjacent components
+//    whose shared boundary is continuous and not concave (a multi-coloured bag
+//    split by colour, a box split at its convex edges: report 5.3).
+//  - paper: the report's literal path on an unorganized cloud: k-d tree radius
+//    neighbours (PCL), the three criteria, union-find; no plane removal.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "rgbd/cloud_filter/cloud_filter.hpp"
+#include "rgbd/segmentation.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace rgbd {
+
+struct SegmenterParams {
+  bool paper_mode = false;
+  // The report's three criteria (both modes).
+  double distance_threshold = 0.015;   ///< metres between neighbours; fast mode scales it by max(1, z^2) (Kinect noise)
+  double normal_dot_threshold = 0.93;  ///< minimum dot product of the two unit normals (0.93 ~ 21 degrees)
+  double lab_threshold = 18.0;         ///< maximum CIE76 Lab distance (Delta E) between neighbours
+  int min_points = 40;                 ///< cloud points; smaller components are dropped
+  int max_points = 0;                  ///< cloud points; larger components are dropped (0 = no limit)
+  // fast mode: plane removal
+  bool remove_planes = true;
+  double plane_min_area = 0.12;        ///< square metres; smaller planes are kept as objects (a box face)
+  double plane_distance = 0.012;       ///< metres from the plane at 1 m depth (scaled by max(1, z^2))
+  double plane_angle = 20.0;           ///< degrees between a point's normal and the plane's for an inlier
+  int max_planes = 4;
+  int plane_iterations = 200;          ///< RANSAC hypotheses per plane
+  // fast mode: merging adjacent components
+  bool merge = true;
+  int merge_min_edges = 6;             ///< grid edges of continuous boundary needed to merge two components
+  double merge_min_continuity = 0.5;   ///< fraction of the shared boundary that is spatially continuous
+  double merge_max_concave = 0.3;      ///< largest fraction of concave continuous edges (concave = separate objects)
+  double concavity_tolerance = 0.05;   ///< (n_p - n_q).(p - q)/|p - q| below -this is a concave edge
+  // paper mode
+  double splat_size = 0.01;            ///< metres: footprint of one cloud point in the label image (the voxel leaf)
+
+  std::string problem() const;
+};
+
+/// Adds the segmenter's options (names as the keys of config/segmenter.yaml).
+void addSegmenterOptions(CLI::App& app, SegmenterParams& params, const std::string& prefix = "");
+/// Reads a segmenter YAML file; throws std::runtime_error naming the file and the problem.
+SegmenterParams loadSegmenterParams(const std::string& yaml_file);
+
+/// A plane n.x + d = 0 with n toward the camera (d > 0 for planes in front of it).
+struct Plane {
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  float d = 0;
+  int inliers = 0;
+  float area = 0;  ///< square metres
+  float signedDistance(const Eigen::Vector3f& p) const { return normal.dot(p) + d; }
+};
+
+class Segmenter {
+ public:
+  /// Throws std::invalid_argument with problem() when the parameters are unusable.
+  explicit Segmenter(const SegmenterParams& params);
+  const SegmenterParams& params() const { return params_; }
+
+  /// Segments one cloud. An empty cloud gives an empty segmentation; an
+  /// unorganized cloud in fast mode is segmented by the paper path.
+  Segmentation compute(const FilteredCloud& cloud);
+
+  /// The planes removed from the last cloud (fast mode), largest first.
+  const std::vector<Plane>& planes() const { return planes_; }
+
+ private:
+  Segmentation computeOrganized(const FilteredCloud& cloud);
+  Segmentation computeUnorganized(const FilteredCloud& cloud);
+  SegmenterParams params_;
+  std::vector<Plane> planes_;
+};
+
+/// The label image on the full frame grid (CV_16UC1, frame_height x frame_width):
+/// a subsampled label image repeated over each step x step block; where `depth`
+/// (CV_16UC1, optional) has no value the label is 0.
+cv::Mat fullResolutionLabels(const Segmentation& segmentation, const cv::Mat& depth = cv::Mat());
+
+}  // namespace rgbd

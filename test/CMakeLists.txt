@@ -20,8 +20,14 @@ function(rgbd_add_test)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  # Integration tests stream at 30 Hz: they run alone so that rates are not disturbed.
+  set(serial FALSE)
+  if("integration" IN_LIST ARG_LABELS)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" SKIP_REGULAR_EXPRESSION "\\\\[  SKIPPED \\\\]")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${serial}
+               SKIP_REGULAR_EXPRESSION "\\\\[  SKIPPED \\\\]")
 endfunction()
 
 set(RGBD_TEST_DIRS "" CACHE STRING "Only these test folders (empty = all)")

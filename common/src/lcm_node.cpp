@@ -156,7 +156,7 @@ void LcmNode::spinOnce(int timeout_ms) {
   int64_t now = nowMicros();
   const int64_t until_status_ms = std::max<int64_t>(0, (next_status_ - now) / 1000);
   const int wait = static_cast<int>(std::min<int64_t>(timeout_ms, until_status_ms));
-  if (lcm_->handleTimeout(wait) < 0) reportError("LCM receive failed on " + url_);
+  if (lcm_->handleTimeout(wait) < 0 && ok()) reportError("LCM receive failed on " + url_);
   now = nowMicros();
   if (now >= next_status_) {
     publishStatus();

@@ -8,6 +8,8 @@
 #include "rgbd/config.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "test_messages.hpp"
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 using namespace rgbd;
 
@@ -56,6 +58,12 @@ int main(int argc, char** argv) {
   app.add_option("--jpeg-quality", jpeg_quality)->check(CLI::Range(1, 100))->capture_default_str();
   app.add_option("--depth", depth, "raw or zlib")->check(CLI::IsMember({"raw", "zlib"}))->capture_default_str();
   app.add_option("--zlib-level", zlib_level)->check(CLI::Range(0, 9))->capture_default_str();
+  std::string color_image, depth_image;
+  double depth_scale = 5000.0;
+  app.add_option("--color-image", color_image, "Publish this colour image instead of the test pattern")
+      ->check(CLI::ExistingFile);
+  app.add_option("--depth-image", depth_image, "and this 16-bit depth image (same size)")->check(CLI::ExistingFile);
+  app.add_option("--depth-scale", depth_scale, "Depth image units per metre (TUM: 5000)")->capture_default_str();
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
 
   lcm::LCM lcm(resolveLcmUrl(url));
@@ -102,6 +110,18 @@ int main(int argc, char** argv) {
   enc.jpeg_quality = jpeg_quality;
   enc.zlib_level = zlib_level;
   RgbdFrame base = test::makeRgbdFrame(width, height);
+  if (!color_image.empty() || !depth_image.empty()) {
+    cv::Mat bgr = cv::imread(color_image, cv::IMREAD_COLOR);
+    cv::Mat depth16 = cv::imread(depth_image, cv::IMREAD_UNCHANGED);
+    if (bgr.empty() || depth16.type() != CV_16UC1 || depth16.size() != bgr.size()) {
+      std::cerr << "rgbd-test-publisher: need a readable --color-image and a 16-bit --depth-image of its size\n";
+      return 1;
+    }
+    cv::cvtColor(bgr, base.color, cv::COLOR_BGR2RGB);
+    base.depth = depthToMillimetres(depth16, depth_scale);
+    base.camera.width = bgr.cols;
+    base.camera.height = bgr.rows;
+  }
   const auto period = std::chrono::duration<double>(1.0 / rate);
   auto next = std::chrono::steady_clock::now();
   size_t bytes = 0;

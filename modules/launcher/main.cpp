@@ -1,0 +1,135 @@
+// rgbd-launch: the main job. Starts the pipeline's modules as separate
+// processes from config/pipeline.yaml, restarts one that dies, prints each
+// module's status line, and stops them all on Ctrl-C / SIGTERM (or --duration).
+#include <sched.h>
+#include <cstring>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "rgbd/config.hpp"
+#include "rgbd/launcher/supervisor.hpp"
+#include "rgbd/lcm_node.hpp"
+#include "rgbd/monitor/channel_monitor.hpp"
+
+namespace fs = std::filesystem;
+using namespace rgbd;
+
+namespace {
+
+struct StatusHandler {
+  monitor::ChannelMonitor* monitor;
+  void handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    monitor->add(channel, rbuf->data, rbuf->data_size, nowMicros());
+  }
+};
+
+// A network namespace of our own whose loopback carries multicast: the
+// pipeline's udpm traffic cannot reach any real interface.
+std::string enterPrivateNetwork() {
+  if (geteuid() != 0) return "a private network namespace needs root (or pass --private-network no)";
+  if (unshare(CLONE_NEWNET) != 0) return std::string("unshare(CLONE_NEWNET) failed: ") + std::strerror(errno);
+  if (std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") != 0)
+    return "could not route multicast to loopback in the private namespace (is iproute2 installed?)";
+  return "";
+}
+
+std::string selfBinDir(const char* argv0) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) return self.parent_path().string();
+  return fs::path(argv0).parent_path().string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbd-launch: runs the detection pipeline (capture, cloud-filter, segmenter, hog-detector, viewer, "
+               "lcm-logger) as separate processes, restarts one that dies, prints their status"};
+  std::string pipeline_file = configDir() + "/pipeline.yaml", private_network, log_dir, summary_file, lcm_url;
+  double duration = 0, print_period = 1.0;
+  app.add_option("pipeline", pipeline_file, "Pipeline file (YAML)")->capture_default_str();
+  app.add_option("--duration", duration, "Stop after this many seconds (0 = until Ctrl-C/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--private-network", private_network,
+                 "Run inside a private network namespace: auto (when no LCM URL is configured), yes, no")
+      ->check(CLI::IsMember({"auto", "yes", "no"}));
+  app.add_option("--lcm-url", lcm_url, "LCM URL for every module (overrides the pipeline file)");
+  app.add_option("--log-dir", log_dir, "Folder of the modules' logs and the LCM log (overrides the pipeline file)");
+  app.add_option("--print-period", print_period, "Seconds between status tables (0 = none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--summary", summary_file, "Write the final statuses and restarts as JSON");
+  if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
+
+  launcher::PipelineConfig config;
+  try {
+    config = launcher::loadPipelineConfig(pipeline_file);
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-launch: " << e.what() << "\n";
+    return 2;
+  }
+  if (!private_network.empty()) config.private_network = private_network;
+  if (!log_dir.empty()) config.log_dir = log_dir;
+  if (!lcm_url.empty()) config.lcm_url = lcm_url;
+  const bool url_configured = !config.lcm_url.empty() || std::getenv("LCM_DEFAULT_URL");
+  const bool isolate = config.private_network == "yes" || (config.private_network == "auto" && !url_configured);
+  if (isolate) {
+    if (const std::string why = enterPrivateNetwork(); !why.empty()) {
+      std::cerr << "rgbd-launch: " << why << "\n";
+      return 1;
+    }
+  }
+  const std::string url = resolveLcmUrl(config.lcm_url);
+  setenv("LCM_DEFAULT_URL", url.c_str(), 1);  // every module and lcm-logger inherit it
+
+  try {
+    NodeOptions node_options;
+    node_options.module = "rgbd-launch";
+    node_options.lcm_url = url;
+    LcmNode node(node_options);
+    monitor::ChannelMonitor statuses;
+    StatusHandler handler{&statuses};
+    node.lcm().subscribe(node_options.status_channel, &StatusHandler::handle, &handler);
+
+    launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(argv[0]),
+                                    {"LCM_DEFAULT_URL=" + url});
+    std::cout << "rgbd-launch: " << config.modules.size() << " modules from " << pipeline_file << ", LCM " << url
+              << (isolate ? " (private network namespace)" : "") << ", logs in " << config.log_dir << std::endl;
+    supervisor.startAll();
+    for (const auto& p : supervisor.processes())
+      std::cout << "  started " << p.spec.name << " (pid " << p.pid << "): " << p.argv[0] << std::endl;
+
+    const int64_t start = nowMicros();
+    int64_t next_print = start + static_cast<int64_t>(print_period * 1e6);
+    while (node.ok()) {
+      node.spinOnce(50);
+      const int64_t now = nowMicros();
+      for (const std::string& event : supervisor.poll(now)) std::cout << "rgbd-launch: " << event << std::endl;
+      if (duration > 0 && now - start >= duration * 1e6) break;
+      if (print_period > 0 && now >= next_print) {
+        std::cout << "--- " << (now - start) / 1000000 << " s" << std::endl;
+        for (const auto& [_, s] : statuses.modules())
+          if (s.module != "rgbd-launch" && s.module != "rgbd-monitor")
+            std::cout << monitor::ChannelMonitor::statusLine(s) << std::endl;
+        next_print = now + static_cast<int64_t>(print_period * 1e6);
+      }
+    }
+    std::cout << "rgbd-launch: stopping" << std::endl;
+    supervisor.stopAll();
+    nlohmann::json summary = statuses.summary();
+    summary["restarts"] = nlohmann::json::object();
+    for (const auto& p : supervisor.processes()) {
+      summary["restarts"][p.spec.name] = p.restarts;
+      std::cout << "  " << p.spec.name << ": " << p.last_exit << ", restarts " << p.restarts << std::endl;
+    }
+    if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-launch: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "rgbd/launcher/pipeline_config.hpp"
+#include "test_support.hpp"
+
+using namespace rgbd;
+
+namespace {
+
+std::string writeFile(const test::TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.str() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string loadError(const std::string& path) {
+  try {
+    launcher::loadPipelineConfig(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+}  // namespace
+
+TEST(PipelineConfig, ReadsModulesInOrderAndExpandsPlaceholders) {
+  test::TempDir dir;
+  const auto path = writeFile(dir, "p.yaml",
+                              "log_dir: /tmp/x\nmodules:\n  - name: a\n    command: [prog-a, '{log_dir}/a.lcmlog']\n"
+                              "  - name: b\n    command: [prog-b]\n    restart: false\n");
+  const launcher::PipelineConfig c = launcher::loadPipelineConfig(path);
+  ASSERT_EQ(c.modules.size(), 2u);
+  EXPECT_EQ(c.modules[0].name, "a");
+  EXPECT_TRUE(c.modules[0].restart);
+  EXPECT_FALSE(c.modules[1].restart);
+  EXPECT_EQ(launcher::expandCommand(c.modules[0].command, c, "/cfg", "/bin")[1], "/tmp/x/a.lcmlog");
+}
+
+TEST(PipelineConfig, ErrorsNameFileAndKey) {
+  test::TempDir dir;
+  EXPECT_NE(loadError(dir.str() + "/absent.yaml").find("cannot be read"), std::string::npos);
+  EXPECT_NE(loadError(writeFile(dir, "u.yaml", "modulez: []\n")).find("unknown key 'modulez'"), std::string::npos);
+  EXPECT_NE(loadError(writeFile(dir, "e.yaml", "modules: []\n")).find("non-empty"), std::string::npos);
+  EXPECT_NE(loadError(writeFile(dir, "d.yaml", "modules:\n  - {name: a, command: [x]}\n  - {name: a, command: [y]}\n"))
+                .find("twice"),
+            std::string::npos);
+  EXPECT_NE(loadError(writeFile(dir, "n.yaml", "private_network: maybe\nmodules:\n  - {name: a, command: [x]}\n"))
+                .find("auto, yes or no"),
+            std::string::npos);
+}
+
+// kill -9 of one module while the others run: the launcher restarts it, the others keep their pid.
+TEST(Launcher, RestartsAModuleKilledWithSignal9) {
+  RGBD_REQUIRE_NETNS();
+  test::TempDir dir;
+  const std::string bin = test::binDir();
+  const auto pipeline = writeFile(
+      dir, "pipeline.yaml",
+      "log_dir: " + dir.str() + "/logs\nrestart_delay_s: 0.2\nmodules:\n"
+      "  - name: watcher\n    command: [rgbd-monitor, --channels, 'RGBD_.*', --print-period, '0', --quiet]\n"
+      "  - name: victim\n    command: [rgbd-monitor, --channels, LAUNCHER_TEST_VICTIM, --print-period, '0', --quiet]\n"
+      "  - name: lcm-logger\n    command: [lcm-logger, --quiet, '{log_dir}/run.lcmlog']\n");
+  const std::string summary = dir.str() + "/summary.json";
+  const test::CommandResult r = test::runShell(
+      bin + "/rgbd-launch " + pipeline + " --private-network yes --duration 4 --print-period 1 --summary " + summary +
+      " > " + dir.str() + "/out.txt 2>&1 &\nL=$!\nsleep 1.5\npkill -9 -f 'LAUNCHER_TEST_VICTI[M]'\nwait $L\necho launch-exit=$?\ncat " +
+      dir.str() + "/out.txt");
+  EXPECT_NE(r.output.find("launch-exit=0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("victim killed by signal 9"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("victim restarted"), std::string::npos) << r.output;
+  const auto s = nlohmann::json::parse(test::readFile(summary));
+  EXPECT_EQ(s["restarts"]["victim"].get<int>(), 1);
+  EXPECT_EQ(s["restarts"]["watcher"].get<int>(), 0);
+  EXPECT_EQ(s["restarts"]["lcm-logger"].get<int>(), 0);
+  // The restarted monitor sends heartbeats again.
+  EXPECT_NE(r.output.find("rgbd-monitor"), std::string::npos) << r.output;
+}
+
+TEST(Launcher, MissingProgramStopsAtStartWithAReason) {
+  test::TempDir dir;
+  const auto pipeline = writeFile(dir, "p.yaml", "modules:\n  - {name: ghost, command: [no-such-program-xyz]}\n");
+  const test::CommandResult r =
+      test::runShell(test::binDir() + "/rgbd-launch " + pipeline + " --private-network no --lcm-url memq:// --duration 1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("no-such-program-xyz"), std::string::npos) << r.output;
+}

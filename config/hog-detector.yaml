@@ -1,0 +1,20 @@
+# hog-detector: the report's defaults (ARL-TN-0474 sections 3.3-3.4). Flags override.
+# prototype: give one or more with --prototype PATH (no default until the
+# project's generated scenes provide one).
+methods: [image-only, multi-scale, single-scale, target-scaling]
+hog-weighting: opencv
+prototype-max-side: 300   # the report's prototype was 300x300 pixels
+min-scale: 0.4
+max-scale: 1.0
+scale-step: 0.1
+size-prior: true
+size-prior-mean: 0.15     # metres
+size-prior-sd: 0.10       # metres
+min-segment-side: 8       # pixels
+nms-iou: 0.5
+max-detections: 50
+frame-channel: RGBD_FRAME
+segments-channel: RGBD_SEGMENTS
+detections-channel: RGBD_DETECTIONS
+join-frames: 8
+join-segments: 2

@@ -1,0 +1,127 @@
+#pragma once
+// The detector of report section 3.4: prototypes' HOG compared with windows of
+// the segment images by histogram intersection, weighted by a size prior.
+//
+// Window schemes (DetectionMethod), any subset on the same frame:
+//  - target scaling: the largest part of the segment's box with the prototype's
+//    aspect ratio, centred, is resized to the prototype's size; one comparison.
+//  - single-scale: the prototype (scale 1) slides over the segment's box.
+//  - multi-scale: the prototype scaled min_scale..max_scale slides over the box.
+//  - image-only: multi-scale over the whole image, no segments, no size prior.
+// Sliding windows use one block grid of the whole frame (computed once per
+// frame) and move in cell steps (8 px) on it; a segment's box is searched by
+// the windows that lie inside it.
+//
+// A segment box smaller than the window (in width or height): the window is
+// placed once in that dimension, centred on the box (snapped to the cell grid,
+// clamped to the frame), so it sees the segment and its surroundings; a window
+// larger than the frame is skipped (counted in DetectorStats::windows_too_large).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rgbd/frame_codec.hpp"
+#include "rgbd/hog_detector/hog.hpp"
+#include "rgbd/hog_detector/prototype.hpp"
+#include "rgbd/segmentation.hpp"
+
+namespace rgbd {
+
+/// "image-only", "multi-scale", "single-scale", "target-scaling".
+std::string methodName(DetectionMethod method);
+/// Parses a name of methodName; throws std::invalid_argument listing the names.
+DetectionMethod parseMethod(const std::string& name);
+/// All four, in the report's Table 1 order.
+std::vector<DetectionMethod> allMethods();
+
+struct DetectorParams {
+  std::vector<DetectionMethod> methods = allMethods();  ///< the first one decides DetectionList::best
+  hog::HogParams hog;
+  /// Prototypes are resized so that their longer side is this many pixels (0 = as given);
+  /// the report's prototype was 300x300.
+  int prototype_max_side = 300;
+  double min_scale = 0.4;    ///< multi-scale: smallest prototype scale
+  double max_scale = 1.0;    ///< largest
+  double scale_step = 0.1;
+  bool size_prior = true;    ///< weight segment scores by a Gaussian of the segment radius
+  double size_prior_mean_m = 0.15;  ///< metres
+  double size_prior_sd_m = 0.10;    ///< metres
+  int min_segment_side_px = 8;      ///< segments whose (clipped) box is thinner are skipped
+  double nms_iou = 0.5;             ///< hypotheses of a method overlapping a better one by more are suppressed
+  int max_detections_per_method = 50;  ///< after NMS, the best ones kept
+};
+
+/// exp(-(r - mean)^2 / (2 sd^2)), in (0, 1]; 1 at the mean.
+float sizePriorWeight(double radius_m, double mean_m, double sd_m);
+
+/// Intersection over union of two boxes.
+double iou(const cv::Rect& a, const cv::Rect& b);
+
+/// Greedy non-maximum suppression: best score first (ties: earlier first), drop
+/// boxes overlapping a kept one by more than `iou_threshold`, keep at most `max_keep`.
+std::vector<Detection> nonMaximumSuppression(std::vector<Detection> hypotheses, double iou_threshold, int max_keep);
+
+/// Index of the highest-scoring detection of `method` in `list` (-1 when none).
+int bestOf(const DetectionList& list, DetectionMethod method);
+
+/// What the detector skipped (cumulative over detect() calls).
+struct DetectorStats {
+  int64_t frames = 0;
+  int64_t hypotheses = 0;              ///< scored segment/method pairs plus image-only windows
+  int64_t segments_outside = 0;        ///< box empty after clipping to the image
+  int64_t segments_too_small = 0;      ///< box thinner than min_segment_side_px
+  int64_t windows_too_large = 0;       ///< a prototype scale larger than the frame
+};
+
+class HogDetector {
+ public:
+  /// Throws std::invalid_argument on bad parameters (no methods, scales, sd <= 0).
+  explicit HogDetector(DetectorParams params = {});
+
+  /// Prepares the prototypes' descriptors at every scale; throws std::runtime_error
+  /// naming the prototype when one is unusable (see prototypeProblem). At least one.
+  void setPrototypes(const std::vector<Prototype>& prototypes);
+  size_t prototypeCount() const { return prototypes_.size(); }
+  /// The window size (pixels) of prototype p at scale index s (see scales()).
+  cv::Size windowSize(size_t p, size_t s) const;
+  const std::vector<double>& scales() const { return scales_; }
+
+  /// Runs every configured method. `color` is the frame's CV_8UC3 image; segments'
+  /// boxes are on its pixel grid. Deterministic: the same inputs give the same list.
+  DetectionList detect(const cv::Mat& color, const Segmentation& segmentation);
+  DetectionList detect(const RgbdFrame& frame, const Segmentation& segmentation);
+
+  /// As detect(), one method only, before NMS (every hypothesis of the method).
+  std::vector<Detection> hypotheses(DetectionMethod method, const cv::Mat& color, const hog::BlockGrid& frame_grid,
+                                    const Segmentation& segmentation);
+
+  const DetectorParams& params() const { return params_; }
+  const DetectorStats& stats() const { return stats_; }
+
+ private:
+  struct ScaledPrototype {
+    double scale = 1.0;
+    cv::Size size;            // pixels, multiple of 8
+    hog::BlockGrid grid;
+    double sum = 0.0;
+    bool usable = false;      // larger than one block
+  };
+  struct PreparedPrototype {
+    Prototype source;         // resized to prototype_max_side
+    std::vector<ScaledPrototype> scaled;  // per scales_ entry
+    ScaledPrototype unit;     // scale 1 (single-scale, target scaling)
+  };
+  ScaledPrototype prepare(const Prototype& p, double scale) const;
+  /// Best window of sp inside region (see the header comment); false when sp is larger than the frame.
+  bool slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best) const;
+  void slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype,
+                std::vector<Detection>& out) const;
+
+  DetectorParams params_;
+  hog::HogExtractor extractor_;
+  std::vector<double> scales_;
+  std::vector<PreparedPrototype> prototypes_;
+  DetectorStats stats_;
+};
+
+}  // namespace rgbd

@@ -1,0 +1,31 @@
+#pragma once
+// The detector's command-line options, shared by the hog-detector node and rgbd-eval.
+#include <string>
+#include <vector>
+
+#include "rgbd/hog_detector/detector.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace rgbd {
+
+struct DetectorOptions {
+  std::vector<std::string> prototypes;  ///< image paths
+  std::vector<std::string> methods = {"image-only", "multi-scale", "single-scale", "target-scaling"};
+  std::string hog_weighting = "opencv";  ///< opencv | cell-shared
+  DetectorParams params;
+  /// The parameters with methods and weighting parsed; throws std::invalid_argument.
+  DetectorParams resolve() const;
+  /// Loads the prototypes; throws std::runtime_error with a one-line reason
+  /// (none given, missing, unreadable, too small).
+  std::vector<Prototype> loadPrototypes() const;
+};
+
+/// --prototype (repeatable), --methods, --hog-weighting, --prototype-max-side, --min-scale,
+/// --max-scale, --scale-step, --size-prior/--no-size-prior, --size-prior-mean, --size-prior-sd,
+/// --nms-iou, --max-detections.
+void addDetectorOptions(CLI::App& app, DetectorOptions& options);
+
+}  // namespace rgbd

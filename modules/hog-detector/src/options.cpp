@@ -1,0 +1,63 @@
+#include "rgbd/hog_detector/options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+
+namespace rgbd {
+
+DetectorParams DetectorOptions::resolve() const {
+  DetectorParams p = params;
+  p.methods.clear();
+  for (const std::string& m : methods) p.methods.push_back(parseMethod(m));
+  if (hog_weighting == "opencv")
+    p.hog.weighting = hog::Weighting::kOpenCv;
+  else if (hog_weighting == "cell-shared")
+    p.hog.weighting = hog::Weighting::kCellShared;
+  else
+    throw std::invalid_argument("--hog-weighting must be opencv or cell-shared, not '" + hog_weighting + "'");
+  return p;
+}
+
+std::vector<Prototype> DetectorOptions::loadPrototypes() const {
+  if (prototypes.empty())
+    throw std::runtime_error("no prototype image: pass --prototype PATH (e.g. a photo of the object; repeatable)");
+  std::vector<Prototype> out;
+  for (const std::string& path : prototypes) out.push_back(loadPrototype(path));
+  return out;
+}
+
+void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
+  app.add_option("--prototype", o.prototypes,
+                 "Prototype image of the object (repeatable; PNG alpha = mask); required")
+      ->type_name("PATH");
+  app.add_option("--methods", o.methods,
+                 "Window schemes to run: image-only, multi-scale, single-scale, target-scaling (the first one "
+                 "decides the frame's best detection)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--hog-weighting", o.hog_weighting,
+                 "opencv (as cv::HOGDescriptor: in-block Gaussian + bilinear split) or cell-shared (faster)")
+      ->capture_default_str();
+  DetectorParams& p = o.params;
+  app.add_option("--prototype-max-side", p.prototype_max_side,
+                 "Prototypes are resized so their longer side has this many pixels (0 = as given)")
+      ->capture_default_str();
+  app.add_option("--min-scale", p.min_scale, "Multi-scale: smallest prototype scale")->capture_default_str();
+  app.add_option("--max-scale", p.max_scale, "Multi-scale: largest prototype scale")->capture_default_str();
+  app.add_option("--scale-step", p.scale_step, "Multi-scale: scale increment")->capture_default_str();
+  app.add_flag("--size-prior,!--no-size-prior", p.size_prior,
+               "Weight segment scores by a Gaussian of the segment radius")
+      ->capture_default_str();
+  app.add_option("--size-prior-mean", p.size_prior_mean_m, "Size prior: mean segment radius, metres")
+      ->capture_default_str();
+  app.add_option("--size-prior-sd", p.size_prior_sd_m, "Size prior: standard deviation, metres")
+      ->capture_default_str();
+  app.add_option("--min-segment-side", p.min_segment_side_px, "Segments with a thinner box (pixels) are skipped")
+      ->capture_default_str();
+  app.add_option("--nms-iou", p.nms_iou, "Non-maximum suppression: overlap (IoU) above which the weaker goes")
+      ->capture_default_str();
+  app.add_option("--max-detections", p.max_detections_per_method, "Hypotheses kept per method after NMS")
+      ->capture_default_str();
+}
+
+}  // namespace rgbd

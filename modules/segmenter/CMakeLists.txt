@@ -4,4 +4,23 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation f
 
 add_library(rgbd_segmenter src/segmenter.cpp src/frame_segmenter.cpp)
 target_include_directories(rgbd_segmenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rgbd_segmenter PUBLIC rgbd_cloud_filter rgbd_core)
+target_link_libraries(rgbd_segmenter PUBLIC rgbd_cloud_filter rgbd_core ${PCL_LIBRARIES})
+target_sources(rgbd_segmenter PRIVATE src/frame_io.cpp src/segmentation_eval.cpp)
+
+# PCL's own segmentations as comparators (eval, benchmarks).
+add_library(rgbd_segment_comparators src/pcl_comparators.cpp)
+target_include_directories(rgbd_segment_comparators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rgbd_segment_comparators PUBLIC rgbd_core rgbd_cloud_filter ${PCL_LIBRARIES})
+
+add_executable(rgbd-segment tools/rgbd_segment.cpp)
+target_link_libraries(rgbd-segment PRIVATE rgbd_segmenter rgbd_core PkgConfig::LCM)
+
+add_executable(rgbd-segment-eval tools/rgbd_segment_eval.cpp)
+target_link_libraries(rgbd-segment-eval PRIVATE rgbd_segmenter rgbd_segment_comparators)
+
+if(RGBD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(segment-bench bench/segment_bench.cpp)
+  target_link_libraries(segment-bench PRIVATE rgbd_segmenter rgbd_segment_comparators benchmark::benchmark)
+  target_compile_definitions(segment-bench PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
+endif()

@@ -1,0 +1,92 @@
+// Per-frame cost of the segmentation pipeline on the real mOSD frames (640x480
+// Kinect): fast filter, fast segmenter, both, the paper path, and PCL's
+// comparators. Single-threaded. Run: build/bin/segment-bench [--benchmark_filter=Fast]
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/segmenter/pcl_comparators.hpp"
+
+namespace {
+
+const std::vector<rgbd::RgbdFrame>& frames() {
+  static std::vector<rgbd::RgbdFrame> f = [] {
+    std::vector<rgbd::RgbdFrame> out;
+    const char* env = std::getenv("RGBD_SHARED_DATA");
+    const std::filesystem::path dir = std::filesystem::path(env ? env : RGBD_SHARED_DATA_DIR) / "mosd";
+    if (!std::filesystem::is_directory(dir)) return out;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".pcd") out.push_back(rgbd::loadPcdFrame(e.path().string()));
+    return out;
+  }();
+  return f;
+}
+
+rgbd::FrameSegmenterParams params(bool paper) { return rgbd::FrameSegmenterParams::fromConfig("", "", paper); }
+
+bool haveFrames(benchmark::State& state) {
+  if (frames().empty()) {
+    state.SkipWithError("no mOSD frames (shared data absent)");
+    return false;
+  }
+  return true;
+}
+
+void BM_FastFilter(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  rgbd::CloudFilter filter(params(false).filter);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(filter.compute(frames()[i++ % frames().size()]));
+}
+
+void BM_FastSegment(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  const auto p = params(false);
+  rgbd::CloudFilter filter(p.filter);
+  std::vector<rgbd::FilteredCloud> clouds;
+  for (const auto& f : frames()) clouds.push_back(filter.compute(f));
+  rgbd::Segmenter seg(p.segmenter);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(seg.compute(clouds[i++ % clouds.size()]));
+}
+
+void BM_FastTotal(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  rgbd::FrameSegmenter seg(params(false));
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(seg.compute(frames()[i++ % frames().size()]));
+}
+
+void BM_PaperTotal(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  rgbd::FrameSegmenter seg(params(true));
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(seg.compute(frames()[i++ % frames().size()]));
+}
+
+void BM_PclOrganized(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(rgbd::pclOrganizedSegmentation(frames()[i++ % frames().size()]));
+}
+
+void BM_PclLccp(benchmark::State& state) {
+  if (!haveFrames(state)) return;
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(rgbd::pclLccpSegmentation(frames()[i++ % frames().size()]));
+}
+
+}  // namespace
+
+// 16 iterations = every frame once; repetitions give the median.
+BENCHMARK(BM_FastFilter)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_FastSegment)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_FastTotal)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_PaperTotal)->Unit(benchmark::kMillisecond)->Iterations(16)->Repetitions(1);
+BENCHMARK(BM_PclOrganized)->Unit(benchmark::kMillisecond)->Iterations(16)->Repetitions(3)->ReportAggregatesOnly();
+BENCHMARK(BM_PclLccp)->Unit(benchmark::kMillisecond)->Iterations(16)->Repetitions(1);
+BENCHMARK_MAIN();

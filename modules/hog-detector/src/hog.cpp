@@ -58,83 +58,199 @@ int reflect101(int i, int n) {
   return i;
 }
 
-// Per pixel two votes: magnitude shares (mag) and bin indices (bins), as OpenCV's computeGradient.
-struct Gradients {
-  int width = 0, height = 0;
-  std::vector<float> mag;
-  std::vector<uint8_t> bins;
-};
+// The votes of one pixel row, as OpenCV's computeGradient makes them: two
+// magnitude shares and their bins (linear interpolation between bin centres).
+class GradientRows {
+ public:
+  GradientRows(const cv::Mat& image, const cv::Mat& mask) : image_(image), mask_(mask) {
+    w_ = image.cols;
+    h_ = image.rows;
+    cn_ = image.channels();
+    for (auto& plane : planes_) plane.assign(static_cast<size_t>(3) * (w_ + 2), 0.0f);
+    dx_.create(1, w_, CV_32F);
+    dy_.create(1, w_, CV_32F);
+    mag_.create(1, w_, CV_32F);
+    angle_.create(1, w_, CV_32F);
+    m0.resize(w_);
+    m1.resize(w_);
+    h0.resize(w_);
+    h1.resize(w_);
+  }
 
-void computeGradients(const cv::Mat& image, const cv::Mat& mask, Gradients& g) {
-  const int w = image.cols, h = image.rows, cn = image.channels();
-  g.width = w;
-  g.height = h;
-  g.mag.resize(static_cast<size_t>(w) * h * 2);
-  g.bins.resize(static_cast<size_t>(w) * h * 2);
-  std::vector<int> xmap(w + 2);
-  for (int x = -1; x <= w; ++x) xmap[x + 1] = reflect101(x, w) * cn;
-  cv::Mat dx(1, w, CV_32F), dy(1, w, CV_32F), mag(1, w, CV_32F), angle(1, w, CV_32F);
-  float* pdx = dx.ptr<float>();
-  float* pdy = dy.ptr<float>();
-  const float angle_scale = static_cast<float>(kBins / CV_PI);
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* cur = image.ptr<uint8_t>(y);
-    const uint8_t* prev = image.ptr<uint8_t>(reflect101(y - 1, h));
-    const uint8_t* next = image.ptr<uint8_t>(reflect101(y + 1, h));
-    if (cn == 1) {
+  /// Computes row y into m0, m1, h0, h1.
+  void compute(int y) {
+    const int w = w_;
+    float* __restrict pdx = dx_.ptr<float>();
+    float* __restrict pdy = dy_.ptr<float>();
+    const float* prev[3];
+    const float* cur[3];
+    const float* next[3];
+    planesOf(reflect101(y - 1, h_), prev);
+    planesOf(y, cur);
+    planesOf(reflect101(y + 1, h_), next);
+    if (cn_ == 1) {
       for (int x = 0; x < w; ++x) {
-        pdx[x] = static_cast<float>(cur[xmap[x + 2]]) - static_cast<float>(cur[xmap[x]]);
-        pdy[x] = static_cast<float>(next[x]) - static_cast<float>(prev[x]);
+        pdx[x] = cur[0][x + 2] - cur[0][x];
+        pdy[x] = next[0][x + 1] - prev[0][x + 1];
       }
     } else {
       // The channel with the largest magnitude. Ties are broken as OpenCV 4 does:
       // its SIMD body (groups of 4 pixels) prefers the lower channel, its scalar
       // tail (the last width % 4 pixels) the higher one.
       const int simd_end = w - w % 4;
-      for (int x = 0; x < w; ++x) {
-        const int x0 = xmap[x], x1 = xmap[x + 1], x2 = xmap[x + 2];
-        float ddx[3], ddy[3], m[3];
-        for (int c = 0; c < 3; ++c) {
-          ddx[c] = static_cast<float>(cur[x2 + c]) - static_cast<float>(cur[x0 + c]);
-          ddy[c] = static_cast<float>(next[x1 + c]) - static_cast<float>(prev[x1 + c]);
-          m[c] = ddx[c] * ddx[c] + ddy[c] * ddy[c];
+      const float* __restrict c0 = cur[0];
+      const float* __restrict c1 = cur[1];
+      const float* __restrict c2 = cur[2];
+      const float* __restrict p0 = prev[0];
+      const float* __restrict p1 = prev[1];
+      const float* __restrict p2 = prev[2];
+      const float* __restrict n0 = next[0];
+      const float* __restrict n1 = next[1];
+      const float* __restrict n2 = next[2];
+      int x = 0;
+#ifdef RGBD_HOG_X86
+      for (; x < simd_end; x += 4) {
+        const __m128 dx0 = _mm_sub_ps(_mm_loadu_ps(c0 + x + 2), _mm_loadu_ps(c0 + x));
+        const __m128 dy0 = _mm_sub_ps(_mm_loadu_ps(n0 + x + 1), _mm_loadu_ps(p0 + x + 1));
+        const __m128 dx1 = _mm_sub_ps(_mm_loadu_ps(c1 + x + 2), _mm_loadu_ps(c1 + x));
+        const __m128 dy1 = _mm_sub_ps(_mm_loadu_ps(n1 + x + 1), _mm_loadu_ps(p1 + x + 1));
+        const __m128 dx2 = _mm_sub_ps(_mm_loadu_ps(c2 + x + 2), _mm_loadu_ps(c2 + x));
+        const __m128 dy2 = _mm_sub_ps(_mm_loadu_ps(n2 + x + 1), _mm_loadu_ps(p2 + x + 1));
+        const __m128 q0 = _mm_add_ps(_mm_mul_ps(dx0, dx0), _mm_mul_ps(dy0, dy0));
+        const __m128 q1 = _mm_add_ps(_mm_mul_ps(dx1, dx1), _mm_mul_ps(dy1, dy1));
+        const __m128 q2 = _mm_add_ps(_mm_mul_ps(dx2, dx2), _mm_mul_ps(dy2, dy2));
+        const __m128 s2 = _mm_cmpgt_ps(q2, q1);
+        const __m128 dxs = _mm_or_ps(_mm_and_ps(s2, dx2), _mm_andnot_ps(s2, dx1));
+        const __m128 dys = _mm_or_ps(_mm_and_ps(s2, dy2), _mm_andnot_ps(s2, dy1));
+        const __m128 sel = _mm_cmpgt_ps(_mm_max_ps(q2, q1), q0);
+        _mm_storeu_ps(pdx + x, _mm_or_ps(_mm_and_ps(sel, dxs), _mm_andnot_ps(sel, dx0)));
+        _mm_storeu_ps(pdy + x, _mm_or_ps(_mm_and_ps(sel, dys), _mm_andnot_ps(sel, dy0)));
+      }
+#endif
+      for (; x < simd_end; ++x) {
+        const float dx0 = c0[x + 2] - c0[x], dy0 = n0[x + 1] - p0[x + 1];
+        const float dx1 = c1[x + 2] - c1[x], dy1 = n1[x + 1] - p1[x + 1];
+        const float dx2 = c2[x + 2] - c2[x], dy2 = n2[x + 1] - p2[x + 1];
+        const float q0 = dx0 * dx0 + dy0 * dy0, q1 = dx1 * dx1 + dy1 * dy1, q2 = dx2 * dx2 + dy2 * dy2;
+        const bool s2 = q2 > q1;
+        const float dxs = s2 ? dx2 : dx1, dys = s2 ? dy2 : dy1, qs = s2 ? q2 : q1;
+        const bool s = qs > q0;
+        pdx[x] = s ? dxs : dx0;
+        pdy[x] = s ? dys : dy0;
+      }
+      for (int x = simd_end; x < w; ++x) {
+        float bdx = cur[2][x + 2] - cur[2][x], bdy = next[2][x + 1] - prev[2][x + 1];
+        float best = bdx * bdx + bdy * bdy;
+        for (int c = 1; c >= 0; --c) {
+          const float ddx = cur[c][x + 2] - cur[c][x], ddy = next[c][x + 1] - prev[c][x + 1];
+          const float q = ddx * ddx + ddy * ddy;
+          if (best < q) {
+            bdx = ddx;
+            bdy = ddy;
+            best = q;
+          }
         }
-        int best;
-        if (x < simd_end) {
-          const int c12 = m[2] > m[1] ? 2 : 1;
-          best = std::max(m[2], m[1]) > m[0] ? c12 : 0;
-        } else {
-          best = 2;
-          if (m[best] < m[1]) best = 1;
-          if (m[best] < m[0]) best = 0;
-        }
-        pdx[x] = ddx[best];
-        pdy[x] = ddy[best];
+        pdx[x] = bdx;
+        pdy[x] = bdy;
       }
     }
-    cv::cartToPolar(dx, dy, mag, angle, false);
-    const float* pm = mag.ptr<float>();
-    const float* pa = angle.ptr<float>();
-    const uint8_t* pmask = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
-    float* gm = g.mag.data() + static_cast<size_t>(y) * w * 2;
-    uint8_t* gb = g.bins.data() + static_cast<size_t>(y) * w * 2;
-    for (int x = 0; x < w; ++x) {
+    cv::cartToPolar(dx_, dy_, mag_, angle_, false);
+    const float* __restrict pm = mag_.ptr<float>();
+    const float* __restrict pa = angle_.ptr<float>();
+    float* __restrict o0 = m0.data();
+    float* __restrict o1 = m1.data();
+    uint8_t* __restrict b0 = h0.data();
+    uint8_t* __restrict b1 = h1.data();
+    const float angle_scale = static_cast<float>(kBins / CV_PI);
+    int x = 0;
+#ifdef RGBD_HOG_X86
+    {
+      const __m128 scale = _mm_set1_ps(angle_scale), half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
+      const __m128 zero = _mm_setzero_ps();
+      const __m128i bins = _mm_set1_epi32(kBins), ione = _mm_set1_epi32(1), below = _mm_set1_epi32(kBins - 1);
+      for (; x + 4 <= w; x += 4) {
+        __m128 a = _mm_sub_ps(_mm_mul_ps(_mm_loadu_ps(pa + x), scale), half);
+        // floor for a >= -0.5: truncate, minus one where negative
+        const __m128i hidx = _mm_add_epi32(_mm_cvttps_epi32(a), _mm_castps_si128(_mm_cmplt_ps(a, zero)));
+        a = _mm_sub_ps(a, _mm_cvtepi32_ps(hidx));
+        const __m128 m = _mm_loadu_ps(pm + x);
+        _mm_storeu_ps(o0 + x, _mm_mul_ps(m, _mm_sub_ps(one, a)));
+        _mm_storeu_ps(o1 + x, _mm_mul_ps(m, a));
+        __m128i lo = _mm_add_epi32(hidx, _mm_and_si128(_mm_cmplt_epi32(hidx, _mm_setzero_si128()), bins));
+        lo = _mm_sub_epi32(lo, _mm_and_si128(_mm_cmpgt_epi32(lo, below), bins));
+        __m128i hi = _mm_add_epi32(lo, ione);
+        hi = _mm_andnot_si128(_mm_cmpgt_epi32(hi, below), hi);
+        alignas(16) int32_t l4[4], h4[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(l4), lo);
+        _mm_store_si128(reinterpret_cast<__m128i*>(h4), hi);
+        for (int k = 0; k < 4; ++k) {
+          b0[x + k] = static_cast<uint8_t>(l4[k]);
+          b1[x + k] = static_cast<uint8_t>(h4[k]);
+        }
+      }
+    }
+#endif
+    for (; x < w; ++x) {
+      // a >= -0.5, so floor(a) is -1 below zero, else the truncation.
       float a = pa[x] * angle_scale - 0.5f;
-      int hidx = cvFloor(a);
+      const int hidx = a < 0.0f ? -1 : static_cast<int>(a);
       a -= static_cast<float>(hidx);
-      const float m = (pmask && pmask[x] == 0) ? 0.0f : pm[x];
-      gm[2 * x] = m * (1.0f - a);
-      gm[2 * x + 1] = m * a;
-      if (hidx < 0)
-        hidx += kBins;
-      else if (hidx >= kBins)
-        hidx -= kBins;
-      gb[2 * x] = static_cast<uint8_t>(hidx);
-      ++hidx;
-      gb[2 * x + 1] = static_cast<uint8_t>(hidx < kBins ? hidx : 0);
+      o0[x] = pm[x] * (1.0f - a);
+      o1[x] = pm[x] * a;
+      const int lo = hidx < 0 ? hidx + kBins : (hidx >= kBins ? hidx - kBins : hidx);
+      b0[x] = static_cast<uint8_t>(lo);
+      b1[x] = static_cast<uint8_t>(lo + 1 < kBins ? lo + 1 : 0);
+    }
+    if (!mask_.empty()) {
+      const uint8_t* pmask = mask_.ptr<uint8_t>(y);
+      for (int x = 0; x < w; ++x)
+        if (pmask[x] == 0) m0[x] = m1[x] = 0.0f;
     }
   }
-}
+
+  std::vector<float> m0, m1;
+  std::vector<uint8_t> h0, h1;
+
+ private:
+  // Rows as float planes padded by one reflected pixel each side; a ring of three rows.
+  void planesOf(int y, const float* out[3]) {
+    int slot = -1;
+    for (int k = 0; k < 3; ++k)
+      if (rows_[k] == y) slot = k;
+    if (slot < 0) {
+      slot = 0;
+      for (int k = 1; k < 3; ++k)
+        if (rows_[k] < rows_[slot]) slot = k;  // the oldest row (rows come in order)
+      rows_[slot] = y;
+      const uint8_t* src = image_.ptr<uint8_t>(y);
+      const int w = w_, stride = w + 2;
+      float* dst = planes_[slot].data();
+      if (cn_ == 1) {
+        for (int x = 0; x < w; ++x) dst[x + 1] = static_cast<float>(src[x]);
+      } else {
+        for (int x = 0; x < w; ++x) {
+          dst[x + 1] = static_cast<float>(src[3 * x]);
+          dst[stride + x + 1] = static_cast<float>(src[3 * x + 1]);
+          dst[2 * stride + x + 1] = static_cast<float>(src[3 * x + 2]);
+        }
+      }
+      for (int c = 0; c < cn_; ++c) {
+        float* p = dst + c * stride;
+        p[0] = p[1 + reflect101(-1, w)];
+        p[w + 1] = p[1 + reflect101(w, w)];
+      }
+    }
+    const int stride = w_ + 2;
+    for (int c = 0; c < 3; ++c) out[c] = planes_[slot].data() + (c < cn_ ? c : 0) * stride;
+  }
+
+  const cv::Mat& image_;
+  const cv::Mat& mask_;
+  int w_ = 0, h_ = 0, cn_ = 1;
+  std::vector<float> planes_[3];
+  int rows_[3] = {-10, -10, -10};
+  cv::Mat dx_, dy_, mag_, angle_;
+};
 
 void normalizeL2Hys(float* hist, float threshold) {
   float sum = 0.0f;
@@ -153,41 +269,22 @@ void normalizeL2Hys(float* hist, float threshold) {
 }  // namespace
 
 HogExtractor::HogExtractor(HogParams params) : params_(params) {
-  // OpenCV's HOGCache::init: Gaussian centred at (8, 8), bilinear split between
-  // the cells whose centres (4 and 12) bracket the pixel; enumerated x outer, y inner,
-  // grouped by how many cells a pixel feeds.
+  // OpenCV's HOGCache::init: a Gaussian centred at (8, 8) and a bilinear split
+  // between the block's cells (centres 4 and 12); a pixel outside the two
+  // centres keeps only its share of the nearer cell.
   const float sigma = static_cast<float>(params_.win_sigma > 0 ? params_.win_sigma : (kBlockSize + kBlockSize) / 8.0);
   const float scale = 1.0f / (sigma * sigma * 2.0f);
-  std::vector<PixelWeights> by_count[3];
-  for (int j = 0; j < kBlockSize; ++j)
-    for (int i = 0; i < kBlockSize; ++i) {
-      const float di = i - kBlockSize * 0.5f, dj = j - kBlockSize * 0.5f;
-      const float gauss = std::exp(-(di * di + dj * dj) * scale);
-      float cx = (j + 0.5f) / kCellSize - 0.5f, cy = (i + 0.5f) / kCellSize - 0.5f;
-      int x0 = cvFloor(cx), y0 = cvFloor(cy);
-      cx -= x0;
-      cy -= y0;
-      // Each dimension: the cells in the block with their weights.
-      int xs[2], ys[2];
-      float wxs[2], wys[2];
-      int nx = 0, ny = 0;
-      if (x0 >= 0) { xs[nx] = x0; wxs[nx++] = 1.0f - cx; }
-      if (x0 + 1 < kBlockCells) { xs[nx] = x0 + 1; wxs[nx++] = cx; }
-      if (y0 >= 0) { ys[ny] = y0; wys[ny++] = 1.0f - cy; }
-      if (y0 + 1 < kBlockCells) { ys[ny] = y0 + 1; wys[ny++] = cy; }
-      PixelWeights p{};
-      p.offset = i * kBlockSize + j;
-      p.cells = nx * ny;
-      int k = 0;
-      for (int b = 0; b < ny; ++b)      // OpenCV: (x0,y0), (x1,y0), (x0,y1), (x1,y1)
-        for (int a = 0; a < nx; ++a) {
-          p.hist[k] = (xs[a] * kBlockCells + ys[b]) * kBins;
-          p.weight[k] = wxs[a] * wys[b] * gauss;
-          ++k;
-        }
-      by_count[p.cells == 1 ? 0 : p.cells == 2 ? 1 : 2].push_back(p);
-    }
-  for (auto& v : by_count) pixel_weights_.insert(pixel_weights_.end(), v.begin(), v.end());
+  for (int t = 0; t < kBlockSize; ++t) {
+    const float d = t - kBlockSize * 0.5f;
+    const float gauss = std::exp(-d * d * scale);
+    float f = (t + 0.5f) / kCellSize - 0.5f;
+    const int c0 = cvFloor(f);
+    f -= c0;
+    float w[kBlockCells] = {0.0f, 0.0f};
+    if (c0 >= 0) w[c0] = 1.0f - f;
+    if (c0 + 1 < kBlockCells) w[c0 + 1] = f;
+    for (int c = 0; c < kBlockCells; ++c) axis_weight_[c][t] = gauss * w[c];
+  }
 }
 
 BlockGrid HogExtractor::compute(const cv::Mat& image, const cv::Mat& mask) const {
@@ -200,46 +297,72 @@ BlockGrid HogExtractor::compute(const cv::Mat& image, const cv::Mat& mask) const
   const int rows = (image.rows - kBlockSize) / kCellSize + 1;
   BlockGrid grid(cols, rows);
 
-  // Gradients of the whole image (a border pixel reflects, as in OpenCV); only ever
-  // reads inside `image`, so a sub-matrix does not see its parent's pixels.
-  Gradients g;
-  computeGradients(image, mask, g);
-  const int w = g.width;
-  const float* mag = g.mag.data();
-  const uint8_t* bins = g.bins.data();
+  // Gradients use the whole image (a border pixel reflects, as in OpenCV) and
+  // only ever read inside `image`, so a sub-matrix does not see its parent's pixels.
+  GradientRows g(image, mask);
+  const int used_w = (cols + 1) * kCellSize, used_h = (rows + 1) * kCellSize;
 
   if (params_.weighting == Weighting::kOpenCv) {
-    struct Resolved {
-      int pixel;
-      int cells;
-      int hist[4];
-      float weight[4];
+    // Separable: per pixel row, the votes of each block's 16 columns weighted for
+    // cell column cx (rowsum[bx][cx][bin]); then that row added, weighted for cell
+    // row cy, to the (up to two) block rows it belongs to. About 4x fewer
+    // operations than weighting every block's 256 pixels, and vectorisable.
+    constexpr int kRowLen = kBlockCells * kBins;  // 18 floats per block column
+    std::vector<float> rowsum(static_cast<size_t>(cols) * kRowLen);
+    struct Entry {
+      int offset;  // into rowsum
+      float weight;
     };
-    std::vector<Resolved> rw(pixel_weights_.size());
-    for (size_t k = 0; k < pixel_weights_.size(); ++k) {
-      const PixelWeights& p = pixel_weights_[k];
-      rw[k].pixel = (p.offset / kBlockSize) * w + p.offset % kBlockSize;
-      rw[k].cells = p.cells;
-      std::copy(p.hist, p.hist + 4, rw[k].hist);
-      std::copy(p.weight, p.weight + 4, rw[k].weight);
+    std::vector<Entry> entries;
+    std::vector<int> first(used_w + 1, 0);
+    for (int x = 0; x < used_w; ++x) {
+      first[x] = static_cast<int>(entries.size());
+      for (int k = 0; k < 2; ++k) {
+        const int bx = x / kCellSize - k;  // the block where x is in the first / second cell
+        if (bx < 0 || bx >= cols) continue;
+        const int t = x - bx * kCellSize;
+        for (int cx = 0; cx < kBlockCells; ++cx)
+          if (axis_weight_[cx][t] != 0.0f) entries.push_back({bx * kRowLen + cx * kBins, axis_weight_[cx][t]});
+      }
     }
+    first[used_w] = static_cast<int>(entries.size());
+    // grid.block() holds [cy][cx][bin] while accumulating; reordered to OpenCV's [cx][cy][bin] below.
+    for (int y = 0; y < used_h; ++y) {
+      g.compute(y);
+      std::fill(rowsum.begin(), rowsum.end(), 0.0f);
+      for (int x = 0; x < used_w; ++x) {
+        const float a0 = g.m0[x], a1 = g.m1[x];
+        const int h0 = g.h0[x], h1 = g.h1[x];
+        for (int e = first[x]; e < first[x + 1]; ++e) {
+          float* hc = rowsum.data() + entries[e].offset;
+          hc[h0] += a0 * entries[e].weight;
+          hc[h1] += a1 * entries[e].weight;
+        }
+      }
+      for (int k = 0; k < 2; ++k) {
+        const int by = y / kCellSize - k;
+        if (by < 0 || by >= rows) continue;
+        const int i = y - by * kCellSize;
+        for (int cy = 0; cy < kBlockCells; ++cy) {
+          const float wy = axis_weight_[cy][i];
+          if (wy == 0.0f) continue;
+          for (int bx = 0; bx < cols; ++bx) {
+            float* dst = grid.block(bx, by) + cy * kRowLen;
+            const float* src = rowsum.data() + bx * kRowLen;
+            for (int j = 0; j < kRowLen; ++j) dst[j] += wy * src[j];
+          }
+        }
+      }
+    }
+    float tmp[kBlockLength];
     for (int by = 0; by < rows; ++by)
       for (int bx = 0; bx < cols; ++bx) {
         float* hist = grid.block(bx, by);
-        const int base = by * kCellSize * w + bx * kCellSize;
-        for (const Resolved& r : rw) {
-          const int p = base + r.pixel;
-          const float a0 = mag[2 * p], a1 = mag[2 * p + 1];
-          const int h0 = bins[2 * p], h1 = bins[2 * p + 1];
-          for (int c = 0; c < r.cells; ++c) {
-            float* hc = hist + r.hist[c];
-            const float wt = r.weight[c];
-            const float t0 = hc[h0] + a0 * wt;
-            const float t1 = hc[h1] + a1 * wt;
-            hc[h0] = t0;
-            hc[h1] = t1;
-          }
-        }
+        for (int cy = 0; cy < kBlockCells; ++cy)
+          for (int cx = 0; cx < kBlockCells; ++cx)
+            std::copy(hist + (cy * kBlockCells + cx) * kBins, hist + (cy * kBlockCells + cx + 1) * kBins,
+                      tmp + (cx * kBlockCells + cy) * kBins);
+        std::copy(tmp, tmp + kBlockLength, hist);
         normalizeL2Hys(hist, params_.l2hys_threshold);
       }
   } else {
@@ -264,16 +387,15 @@ BlockGrid HogExtractor::compute(const cv::Mat& image, const cv::Mat& mask) const
       return out;
     };
     const std::vector<Axis> ax = axis(ccols), ay = axis(crows);
-    for (int y = 0; y < crows * kCellSize; ++y) {
+    for (int y = 0; y < used_h; ++y) {
+      g.compute(y);
       const Axis& vy = ay[y];
       float* row0 = cells.data() + static_cast<size_t>(vy.c0) * ccols * kBins;
       float* row1 = cells.data() + static_cast<size_t>(vy.c1) * ccols * kBins;
-      const float* m = mag + static_cast<size_t>(y) * w * 2;
-      const uint8_t* b = bins + static_cast<size_t>(y) * w * 2;
-      for (int x = 0; x < ccols * kCellSize; ++x) {
+      for (int x = 0; x < used_w; ++x) {
         const Axis& vx = ax[x];
-        const float a0 = m[2 * x], a1 = m[2 * x + 1];
-        const int h0 = b[2 * x], h1 = b[2 * x + 1];
+        const float a0 = g.m0[x], a1 = g.m1[x];
+        const int h0 = g.h0[x], h1 = g.h1[x];
         const float w00 = vx.w0 * vy.w0, w10 = vx.w1 * vy.w0, w01 = vx.w0 * vy.w1, w11 = vx.w1 * vy.w1;
         float* c00 = row0 + vx.c0 * kBins;
         float* c10 = row0 + vx.c1 * kBins;

@@ -84,15 +84,10 @@ class HogExtractor {
 
  private:
   HogParams params_;
-  // kOpenCv: per position in a block, its cells' offsets and weights (Gaussian included),
-  // in OpenCV's order (1-cell positions, then 2-cell, then 4-cell), so sums agree.
-  struct PixelWeights {
-    int offset;          // pixel offset in the block (y * 16 + x)
-    int cells;           // 1, 2 or 4
-    int hist[4];         // cell offset in the 36 values
-    float weight[4];
-  };
-  std::vector<PixelWeights> pixel_weights_;
+  // kOpenCv: OpenCV's in-block weight of a pixel for cell c is separable,
+  // gauss(i) gauss(j) tent_c(i) tent_c(j); axis_weight_[c][t] = gauss(t) tent_c(t)
+  // for the position t in 0..15 along one axis of the block.
+  float axis_weight_[kBlockCells][kBlockSize];
 };
 
 /// Sum over i of min(a_i, b_i) (SIMD).

@@ -12,8 +12,13 @@ endif()
 
 option(RGBD_BUILD_TESTS "Build the tests" ON)
 option(RGBD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RGBD_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 option(RGBD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+if(RGBD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g -Wno-mismatched-tags)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(RGBD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -32,6 +37,11 @@ set(RGBD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
+if(RGBD_FUZZ)
+  # Everything the fuzzers reach is in common/: build it instrumented, and nothing else.
+  add_subdirectory(test/fuzz)
+  return()
+endif()
 add_subdirectory(modules)
 
 if(RGBD_BUILD_TESTS)

@@ -15,6 +15,7 @@ PACKAGES=(
   zlib1g-dev libturbojpeg0-dev
   default-jdk-headless libjchart2d-java
   xvfb xauth iproute2 procps
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -8,6 +8,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${RGBD_BUILD_DIR:-$here/build}
 start=$(date +%s)
 bash "$here/scripts/build.sh" "$@"
+# The fuzzers, briefly (RGBD_FUZZ_SECONDS each; scripts/fuzz.sh 3600 for a long run).
+bash "$here/scripts/fuzz.sh" "${RGBD_FUZZ_SECONDS:-10}"
 cd "$build"
 echo "run-tests: installed and built in $(( $(date +%s) - start )) s; running the tests"
 exec ctest --output-on-failure -j2

@@ -21,6 +21,7 @@ std::string optionName(std::string key) {
 
 void flatten(const YAML::Node& node, const std::string& prefix, std::vector<CLI::ConfigItem>& out) {
   for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) throw CLI::ConversionError("config keys must be plain names");
     const std::string key = optionName(kv.first.as<std::string>());
     const std::string name = prefix.empty() ? key : prefix + "-" + key;
     const YAML::Node& value = kv.second;
@@ -57,7 +58,11 @@ std::vector<CLI::ConfigItem> YamlConfig::from_config(std::istream& input) const 
   std::vector<CLI::ConfigItem> items;
   if (root.IsNull()) return items;
   if (!root.IsMap()) throw CLI::ConversionError("config must be a YAML map of option names to values");
-  flatten(root, "", items);
+  try {
+    flatten(root, "", items);
+  } catch (const YAML::Exception& e) {
+    throw CLI::ConversionError(std::string("config holds a value that is not plain text: ") + e.what());
+  }
   return items;
 }
 

@@ -44,13 +44,32 @@ std::string checkBulk(const uint8_t* data, size_t size, size_t prefix, const cha
   return "";
 }
 
+// LCM strings are an int32 length (including the NUL) and the bytes; LCM
+// 1.3.1 does not reject a negative length before allocating. Returns the
+// offset after the string, or 0 with `reason` set.
+size_t checkString(const uint8_t* data, size_t size, size_t offset, const char* type, const char* field,
+                   std::string& reason) {
+  if (offset + 4 > size) {
+    reason = std::string("truncated ") + type + " at " + field;
+    return 0;
+  }
+  const int32_t len = readI32(data + offset);
+  if (len < 1 || static_cast<size_t>(len) > size - offset - 4) {
+    reason = std::string(type) + " declares a " + field + " string of " + std::to_string(len) + " bytes";
+    return 0;
+  }
+  return offset + 4 + static_cast<size_t>(len);
+}
+
 }  // namespace
 
 // Offsets of the count fields in the encoding (fingerprint included); test/common checks
 // them against real encodings, so a change to a .lcm file that moves them fails a test.
 template <>
 std::string checkDeclaredSizes<frame_t>(const uint8_t* data, size_t size) {
-  return checkBulk(data, size, 74, "frame_t", {{66, 1}, {70, 1}});
+  std::string reason = checkBulk(data, size, 74, "frame_t", {{66, 1}, {70, 1}});
+  if (reason.empty()) checkString(data, size, 74, "frame_t", "source", reason);
+  return reason;
 }
 template <>
 std::string checkDeclaredSizes<point_cloud_t>(const uint8_t* data, size_t size) {
@@ -65,8 +84,12 @@ std::string checkDeclaredSizes<detection_list_t>(const uint8_t* data, size_t siz
   return checkBulk(data, size, 32, "detection_list_t", {{28, 61}});
 }
 template <>
-std::string checkDeclaredSizes<status_t>(const uint8_t*, size_t) {
-  return "";  // strings only: LCM checks their lengths before copying
+std::string checkDeclaredSizes<status_t>(const uint8_t* data, size_t size) {
+  std::string reason;
+  size_t offset = 73;  // fingerprint + the fixed fields before `module`
+  for (const char* field : {"module", "host", "last_error"})
+    if ((offset = checkString(data, size, offset, "status_t", field, reason)) == 0) return reason;
+  return "";
 }
 
 std::string validate(const frame_t& m) {

@@ -57,7 +57,9 @@ TEST(Config, UnknownKeyBadValueAndMissingFileAreErrors) {
   std::ofstream(unknown) << "voxel_leaf_sise: 0.02\n";
   std::ofstream(bad) << "voxel_leaf_size: -1\n";
   std::ofstream(broken) << "mode: [unclosed\n";
-  for (const std::string& f : {unknown, bad, broken, dir.str() + "/absent.yaml"}) {
+  const std::string odd_key = dir.str() + "/odd.yaml";  // "? \n:" is a null key: found by fuzz_config
+  std::ofstream(odd_key) << "?\n:\n";
+  for (const std::string& f : {unknown, bad, broken, odd_key, dir.str() + "/absent.yaml"}) {
     CLI::App app{"test"};
     Params p;
     addParams(app, p);

@@ -92,6 +92,11 @@ TEST(Validation, DeclaredSizeOffsetsMatchTheEncoding) {
   EXPECT_EQ(segment_t()._getEncodedSizeNoHash(), 68);
   const detection_list_t det = makeDetections();
   EXPECT_EQ(peek32(encode(det), 28), det.num_detections);
+  // Strings: frame_t.source right after the fixed prefix, status_t.module at 73.
+  const frame_t f = makeFrame(64, 48, false);
+  EXPECT_EQ(peek32(frame, 74), static_cast<int32_t>(f.source.size() + 1));
+  const status_t st = makeStatus();
+  EXPECT_EQ(peek32(encode(st), 73), static_cast<int32_t>(st.module.size() + 1));
   EXPECT_EQ(detection_t()._getEncodedSizeNoHash(), 61);
 }
 
@@ -110,6 +115,13 @@ TEST(Validation, HugeOrNegativeDeclaredSizesAreRejectedBeforeAllocation) {
   auto det = encode(makeDetections());
   poke32(det, 28, -1);
   EXPECT_NE(decodeReason<detection_list_t>(det), "");
+  // Negative string lengths (found by fuzz_messages: LCM allocated ~4 GB for them).
+  auto frame2 = encode(makeFrame(64, 48, false));
+  poke32(frame2, 74, -100);
+  EXPECT_NE(decodeReason<frame_t>(frame2).find("source string"), std::string::npos);
+  auto status = encode(makeStatus());
+  poke32(status, 73, -2);
+  EXPECT_NE(decodeReason<status_t>(status).find("module string"), std::string::npos);
 }
 
 TEST(Validation, FrameWrongSizesAndUnknownEnums) {

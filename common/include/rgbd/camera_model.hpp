@@ -6,7 +6,7 @@
 
 namespace rgbd {
 
-struct camera_intrinsics_t;
+class camera_intrinsics_t;
 
 /// Intrinsics on a pixel grid of width x height. Optical frame: x right, y down, z forward.
 struct CameraModel {

@@ -9,7 +9,7 @@
 
 namespace rgbd {
 
-struct frame_t;
+class frame_t;
 
 /// One RGB-D frame: colour CV_8UC3 in R,G,B order, depth CV_16UC1 in millimetres (0 = none),
 /// both width x height.

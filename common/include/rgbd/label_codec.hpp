@@ -4,7 +4,7 @@
 
 namespace rgbd {
 
-struct segment_list_t;
+class segment_list_t;
 
 /// Fills label_width/height/step/encoding/size/data of `msg` from `labels`
 /// (whose grid is the frame's subsampled by `step`). zlib_level < 0 stores raw.

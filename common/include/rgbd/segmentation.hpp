@@ -10,8 +10,8 @@
 
 namespace rgbd {
 
-struct segment_list_t;
-struct detection_list_t;
+class segment_list_t;
+class detection_list_t;
 
 /// One connected component of the cloud (see lcmtypes/segment_t.lcm for units).
 struct Segment {

@@ -155,3 +155,25 @@ TEST(LcmIntegration, LcmSpyFindsTheProjectTypes) {
   EXPECT_NE(r.output.find("Found " + std::to_string(lcm_files) + " LCM types"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("Exception"), std::string::npos) << r.output;
 }
+
+// Two hosts joined by a veth pair: frames published on one reach a subscriber on the other
+// (ttl=1), and nothing is heard with ttl=0, which keeps traffic on its own host.
+TEST(LcmIntegration, FramesCrossBetweenTwoHostsOnlyWithTtl1) {
+  RGBD_REQUIRE_NETNS();
+  test::TempDir dir;
+  for (const std::string ttl : {"1", "0"}) {
+    const std::string url = "udpm://239.255.76.67:7667?ttl=" + ttl + "&recv_buf_size=4194304";
+    const std::string summary = dir.str() + "/ttl" + ttl + ".json";
+    const auto [a, b] = test::runOnTwoHosts(
+        "sleep 1\n" + bin("rgbd-test-publisher") + " --lcm-url '" + url + "' --count 60 --rate 30 --color jpeg --depth zlib",
+        bin("rgbd-monitor") + " --lcm-url '" + url + "' --quiet --print-period 0 --channels RGBD_FRAME --duration 4 --summary " +
+            summary);
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    ASSERT_EQ(b.exit_code, 0) << b.output;
+    const json s = readJson(summary);
+    const int received = s["channels"].contains("RGBD_FRAME") ? s["channels"]["RGBD_FRAME"]["received"].get<int>() : 0;
+    std::cout << "[ two hosts ] ttl=" << ttl << ": " << received << " of 60 frames crossed\n";
+    if (ttl == "1") EXPECT_GE(received, 59);
+    else EXPECT_EQ(received, 0);
+  }
+}

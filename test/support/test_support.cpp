@@ -75,3 +75,43 @@ std::string readFile(const std::string& path) {
 }
 
 }  // namespace rgbd::test
+
+namespace rgbd::test {
+
+std::pair<CommandResult, CommandResult> runOnTwoHosts(const std::string& script_a, const std::string& script_b) {
+  TempDir dir;
+  const std::string tag = std::to_string(getpid() % 100000);
+  const std::string a = "rgbd-a-" + tag, b = "rgbd-b-" + tag, va = "va" + tag, vb = "vb" + tag;
+  const std::string subnet = "10.231." + std::to_string(getpid() % 250);
+  std::ostringstream setup;
+  setup << "set -e\n"
+        << "ip netns add " << a << "\nip netns add " << b << "\n"
+        << "ip link add " << va << " type veth peer name " << vb << "\n"
+        << "ip link set " << va << " netns " << a << "\nip link set " << vb << " netns " << b << "\n"
+        << "ip -n " << a << " addr add " << subnet << ".1/24 dev " << va << "\n"
+        << "ip -n " << b << " addr add " << subnet << ".2/24 dev " << vb << "\n"
+        << "ip -n " << a << " link set lo up\nip -n " << b << " link set lo up\n"
+        << "ip -n " << a << " link set " << va << " up multicast on\n"
+        << "ip -n " << b << " link set " << vb << " up multicast on\n"
+        << "ip -n " << a << " route add 224.0.0.0/4 dev " << va << "\n"
+        << "ip -n " << b << " route add 224.0.0.0/4 dev " << vb << "\n";
+  const CommandResult made = runShell(setup.str());
+  if (made.exit_code != 0) {
+    runShell("ip netns del " + a + "; ip netns del " + b);
+    return {made, made};
+  }
+  const std::string d = dir.str();
+  std::ofstream(d + "/a.sh") << script_a << "\n";
+  std::ofstream(d + "/b.sh") << script_b << "\n";
+  std::ostringstream run;
+  run << "ip netns exec " << b << " sh " << d << "/b.sh > " << d << "/b.out 2>&1 &\nB=$!\n"
+      << "ip netns exec " << a << " sh " << d << "/a.sh > " << d << "/a.out 2>&1\necho $? > " << d << "/a.rc\n"
+      << "wait $B\necho $? > " << d << "/b.rc\n";
+  runShell(run.str());
+  CommandResult ra{std::atoi(readFile(d + "/a.rc").c_str()), readFile(d + "/a.out")};
+  CommandResult rb{std::atoi(readFile(d + "/b.rc").c_str()), readFile(d + "/b.out")};
+  runShell("ip netns del " + a + "; ip netns del " + b);
+  return {ra, rb};
+}
+
+}  // namespace rgbd::test

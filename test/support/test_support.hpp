@@ -33,6 +33,13 @@ CommandResult runShell(const std::string& script);
 /// loopback, with multicast routed to it: udpm traffic never leaves the machine.
 CommandResult runInPrivateNetwork(const std::string& script);
 
+/// Two "hosts" on one machine: network namespaces joined by a veth pair
+/// (10.231.<n>.1 and .2, multicast routed over the link), for multi-machine tests.
+/// Runs `script_a` in the first and `script_b` in the second concurrently and
+/// returns both results; the namespaces are deleted afterwards. LCM URLs there
+/// need ttl=1 to cross the link.
+std::pair<CommandResult, CommandResult> runOnTwoHosts(const std::string& script_a, const std::string& script_b);
+
 /// A temporary folder removed at the end of the scope.
 class TempDir {
  public:

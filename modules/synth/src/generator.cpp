@@ -1,0 +1,396 @@
+// The renderer: the room box is ray cast per pixel (cheap and exact), every
+// object is a triangle mesh z-buffered on top, then a deferred pass shades the
+// visible surface (Lambert, ambient + shadowed directional light + a lamp)
+// and the Kinect noise model turns the ideal images into sensor images.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "random.hpp"
+#include "rgbd/synth/generator.hpp"
+#include "scene.hpp"
+
+namespace rgbd::synth {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNear = 0.05f;
+
+struct Pixel {  // trivial: allocated without initialisation, the room pass fills every pixel
+  float z;
+  float b1, b2;
+  int32_t tri;   ///< triangle index, or the room face 0..5
+  int32_t mesh;  ///< -1 = room
+};
+
+struct ClipVertex {
+  Vec3 p;  ///< camera coordinates
+  Vec3 b;  ///< barycentric coordinates in the original triangle
+};
+
+/// Rasterises one triangle already in front of the near plane. `emit(x, y, z, bary)` is called
+/// for every covered pixel centre with perspective-correct barycentrics.
+template <typename Emit>
+void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& bary, int w, int h, Emit&& emit) {
+  // s[i] = (screen x, screen y, 1/z)
+  const float area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) - (s[1].y() - s[0].y()) * (s[2].x() - s[0].x());
+  if (std::fabs(area) < 1e-4f) return;  // slivers (e.g. at a grid's poles) cover no pixel centre reliably
+  // Rounding can push the interpolated 1/z of a thin triangle outside its corners' range.
+  const float iz_lo = std::min({s[0].z(), s[1].z(), s[2].z()}), iz_hi = std::max({s[0].z(), s[1].z(), s[2].z()});
+  const float inv_area = 1.0f / area;
+  const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({s[0].x(), s[1].x(), s[2].x()}))));
+  const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max({s[0].x(), s[1].x(), s[2].x()}))));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({s[0].y(), s[1].y(), s[2].y()}))));
+  const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max({s[0].y(), s[1].y(), s[2].y()}))));
+  if (x0 > x1 || y0 > y1) return;
+  // Edge function e_i(x, y) = A_i x + B_i y + C_i, normalised so the inside is >= 0.
+  float A[3], B[3], C[3];
+  for (int i = 0; i < 3; ++i) {
+    const Vec3& a = s[(i + 1) % 3];
+    const Vec3& b = s[(i + 2) % 3];
+    A[i] = (a.y() - b.y()) * inv_area;
+    B[i] = (b.x() - a.x()) * inv_area;
+    C[i] = (a.x() * b.y() - a.y() * b.x()) * inv_area;
+  }
+  for (int y = y0; y <= y1; ++y) {
+    float e0 = A[0] * x0 + B[0] * y + C[0];
+    float e1 = A[1] * x0 + B[1] * y + C[1];
+    float e2 = A[2] * x0 + B[2] * y + C[2];
+    for (int x = x0; x <= x1; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
+      if (e0 < 0 || e1 < 0 || e2 < 0) continue;
+      const float iz = std::clamp(e0 * s[0].z() + e1 * s[1].z() + e2 * s[2].z(), iz_lo, iz_hi);
+      if (!(iz > 0)) continue;
+      const float z = 1.0f / iz;
+      const float q0 = e0 * s[0].z() * z, q1 = e1 * s[1].z() * z, q2 = e2 * s[2].z() * z;
+      emit(x, y, z, Vec3(q0 * bary[0] + q1 * bary[1] + q2 * bary[2]));
+    }
+  }
+}
+
+struct View {
+  Mat3 r_wc;  ///< world from camera (may be a reflection: the world is x right, y up, z forward)
+  Vec3 eye;
+  float fx, fy, cx, cy;
+  int w, h;
+};
+
+template <typename Emit>
+void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emit) {
+  // Bounding-sphere cull against the near plane and the four side planes.
+  const Vec3 c = v.r_wc.transpose() * (m.centre - v.eye);
+  if (c.z() + m.radius < kNear) return;
+  const Vec3 planes[4] = {Vec3(v.fx, 0, v.cx).normalized(), Vec3(-v.fx, 0, v.w - 1 - v.cx).normalized(),
+                          Vec3(0, v.fy, v.cy).normalized(), Vec3(0, -v.fy, v.h - 1 - v.cy).normalized()};
+  for (const Vec3& p : planes)
+    if (p.dot(c) < -m.radius - 0.01f) return;
+  cam.resize(m.pos.size());
+  const Mat3 rt = v.r_wc.transpose();
+  for (size_t i = 0; i < m.pos.size(); ++i) cam[i] = rt * (m.pos[i] - v.eye);
+  const std::array<Vec3, 3> unit = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  for (size_t t = 0; t < m.tri.size(); ++t) {
+    const auto& tr = m.tri[t];
+    if (!m.double_sided) {
+      const Vec3 n = (m.pos[tr[1]] - m.pos[tr[0]]).cross(m.pos[tr[2]] - m.pos[tr[0]]);
+      if (n.dot(v.eye - m.pos[tr[0]]) <= 0) continue;
+    }
+    const Vec3 p[3] = {cam[tr[0]], cam[tr[1]], cam[tr[2]]};
+    auto toScreen = [&](const Vec3& q) {
+      const float iz = 1.0f / q.z();
+      return Vec3(v.fx * q.x() * iz + v.cx, v.fy * q.y() * iz + v.cy, iz);
+    };
+    auto emitT = [&](int x, int y, float z, const Vec3& b) { emit(x, y, z, static_cast<int>(t), b); };
+    if (p[0].z() >= kNear && p[1].z() >= kNear && p[2].z() >= kNear) {
+      rasterTriangle({toScreen(p[0]), toScreen(p[1]), toScreen(p[2])}, unit, v.w, v.h, emitT);
+      continue;
+    }
+    if (p[0].z() < kNear && p[1].z() < kNear && p[2].z() < kNear) continue;
+    // Clip against z = near (Sutherland-Hodgman with one plane), then fan.
+    ClipVertex in[3] = {{p[0], unit[0]}, {p[1], unit[1]}, {p[2], unit[2]}};
+    ClipVertex out[4];
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      const ClipVertex& a = in[i];
+      const ClipVertex& b = in[(i + 1) % 3];
+      const bool ain = a.p.z() >= kNear, bin = b.p.z() >= kNear;
+      if (ain) out[n++] = a;
+      if (ain != bin) {
+        const float f = (kNear - a.p.z()) / (b.p.z() - a.p.z());
+        out[n++] = {a.p + f * (b.p - a.p), a.b + f * (b.b - a.b)};
+      }
+    }
+    for (int i = 1; i + 1 < n; ++i)
+      rasterTriangle({toScreen(out[0].p), toScreen(out[i].p), toScreen(out[i + 1].p)},
+                     {out[0].b, out[i].b, out[i + 1].b}, v.w, v.h, emitT);
+  }
+}
+
+/// Linear radiance to 8-bit sRGB through a table.
+uint8_t toSrgb(float x) {
+  static const std::array<uint8_t, 4097> lut = [] {
+    std::array<uint8_t, 4097> t{};
+    for (int i = 0; i <= 4096; ++i) {
+      const double l = i / 4096.0;
+      const double s = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
+      t[i] = static_cast<uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
+    }
+    return t;
+  }();
+  const int i = static_cast<int>(std::clamp(x, 0.0f, 1.0f) * 4096.0f);
+  return lut[i];
+}
+
+}  // namespace
+
+void Scene::buildShadowMap(const Vec3& d, int n) {
+  shadow.dir = d.normalized();
+  const Vec3 helper = std::fabs(shadow.dir.y()) < 0.9f ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+  shadow.right = shadow.dir.cross(helper).normalized();
+  shadow.up = shadow.right.cross(shadow.dir).normalized();
+  // The map covers every receiver: the room's corners.
+  float xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 c((k & 1) ? room_max.x() : room_min.x(), (k & 2) ? room_max.y() : room_min.y(),
+                 (k & 4) ? room_max.z() : room_min.z());
+    xmin = std::min(xmin, c.dot(shadow.right));
+    xmax = std::max(xmax, c.dot(shadow.right));
+    ymin = std::min(ymin, c.dot(shadow.up));
+    ymax = std::max(ymax, c.dot(shadow.up));
+  }
+  shadow.size = n;
+  shadow.x0 = xmin;
+  shadow.y0 = ymin;
+  shadow.texel = std::max(xmax - xmin, ymax - ymin) / n;
+  shadow.inv_texel = 1.0f / shadow.texel;
+  shadow.depth.assign(static_cast<size_t>(n) * n, kInf);
+  const std::array<Vec3, 3> unit = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  for (const Mesh& m : meshes) {
+    if (!m.casts_shadow) continue;
+    for (const auto& t : m.tri) {
+      std::array<Vec3, 3> s;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& p = m.pos[t[k]];
+        // Orthographic: 1/z is replaced by the depth itself, interpolated linearly below.
+        s[k] = Vec3((p.dot(shadow.right) - shadow.x0) / shadow.texel - 0.5f,
+                    (p.dot(shadow.up) - shadow.y0) / shadow.texel - 0.5f, p.dot(shadow.dir));
+      }
+      // rasterTriangle interpolates the third coordinate and returns its inverse; feed it
+      // 1/depth so the emitted value is the linear depth's harmonic mean (close enough at 1 cm texels).
+      const float offset = 100.0f;  // keep depths positive
+      for (auto& q : s) q.z() = 1.0f / (q.z() + offset);
+      rasterTriangle(s, unit, n, n, [&](int x, int y, float z, const Vec3&) {
+        float& dst = shadow.depth[static_cast<size_t>(y) * n + x];
+        dst = std::min(dst, z - offset);
+      });
+    }
+  }
+}
+
+SequenceGenerator::SequenceGenerator(const SequenceSpec& spec, uint64_t seed)
+    : spec_(spec), seed_(seed), scene_(buildScene(spec, seed)) {}
+SequenceGenerator::~SequenceGenerator() = default;
+SequenceGenerator::SequenceGenerator(SequenceGenerator&&) noexcept = default;
+SequenceGenerator& SequenceGenerator::operator=(SequenceGenerator&&) noexcept = default;
+
+int SequenceGenerator::size() const { return spec_.frames; }
+
+SynthFrame SequenceGenerator::render(int index) const {
+  if (index < 0 || index >= spec_.frames)
+    throw std::out_of_range("frame " + std::to_string(index) + " is outside 0.." + std::to_string(spec_.frames - 1));
+  const Scene& sc = *scene_;
+  const CameraModel& cm = spec_.camera_model;
+  View view;
+  cameraPose(spec_, seed_, index, view.r_wc, view.eye);
+  view.fx = static_cast<float>(cm.fx);
+  view.fy = static_cast<float>(cm.fy);
+  view.cx = static_cast<float>(cm.cx);
+  view.cy = static_cast<float>(cm.cy);
+  view.w = cm.width;
+  view.h = cm.height;
+  const int w = view.w, h = view.h;
+  std::unique_ptr<Pixel[]> g(new Pixel[static_cast<size_t>(w) * h]);
+
+  // 1. The room: the exit point of the ray from inside the box.
+  const Vec3& lo = sc.room_min;
+  const Vec3& hi = sc.room_max;
+  const Vec3 dstep = view.r_wc.col(0) / view.fx;
+  for (int y = 0; y < h; ++y) {
+    Vec3 d = view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f);
+    for (int x = 0; x < w; ++x, d += dstep) {
+      float best = kInf;
+      int face = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (std::fabs(d[a]) < 1e-9f) continue;
+        const float t = ((d[a] > 0 ? hi[a] : lo[a]) - view.eye[a]) / d[a];
+        if (t > 0 && t < best) {
+          best = t;
+          face = 2 * a + (d[a] > 0 ? 1 : 0);
+        }
+      }
+      Pixel& p = g[static_cast<size_t>(y) * w + x];
+      p.z = best;  // d has unit camera z, so t is the depth
+      p.tri = face;
+      p.mesh = -1;
+    }
+  }
+
+  // 2. The meshes, z-buffered.
+  std::vector<Vec3> cam;
+  for (size_t mi = 0; mi < sc.meshes.size(); ++mi) {
+    rasterMesh(sc.meshes[mi], view, cam, [&](int x, int y, float z, int t, const Vec3& b) {
+      Pixel& p = g[static_cast<size_t>(y) * w + x];
+      if (z < p.z) {
+        p.z = z;
+        p.tri = t;
+        p.mesh = static_cast<int32_t>(mi);
+        p.b1 = b.y();
+        p.b2 = b.z();
+      }
+    });
+  }
+
+  // 3. Shading, ids and ideal depth.
+  SynthFrame out;
+  cv::Mat color(h, w, CV_8UC3);
+  cv::Mat depth(h, w, CV_32FC1);
+  out.bag_ids = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
+  const Lighting& L = spec_.lighting;
+  const Vec3 sun_dir = sc.shadow.dir;
+  for (int y = 0; y < h; ++y) {
+    uint8_t* crow = color.ptr<uint8_t>(y);
+    float* drow = depth.ptr<float>(y);
+    uint8_t* brow = out.bag_ids.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const Pixel& p = g[static_cast<size_t>(y) * w + x];
+      drow[x] = std::isfinite(p.z) ? p.z : 0.0f;
+      const Vec3 pc((x - view.cx) / view.fx * p.z, (y - view.cy) / view.fy * p.z, p.z);
+      const Vec3 P = view.r_wc * pc + view.eye;
+      Vec3 n;
+      Vec2 uv;
+      int mat;
+      if (p.mesh < 0) {
+        const int a = p.tri / 2;
+        n = Vec3::Zero();
+        n[a] = (p.tri % 2) ? -1.0f : 1.0f;  // inward
+        if (a == 1) {
+          uv = Vec2(P.x(), P.z());
+          mat = (p.tri % 2) ? sc.ceiling_material : sc.floor_material;
+        } else {
+          uv = a == 0 ? Vec2(P.z(), P.y()) : Vec2(P.x(), P.y());
+          mat = sc.wall_material;
+        }
+      } else {
+        const Mesh& m = sc.meshes[p.mesh];
+        const auto& t = m.tri[p.tri];
+        const float b0 = 1.0f - p.b1 - p.b2;
+        n = (b0 * m.nrm[t[0]] + p.b1 * m.nrm[t[1]] + p.b2 * m.nrm[t[2]]).normalized();
+        uv = b0 * m.uv[t[0]] + p.b1 * m.uv[t[1]] + p.b2 * m.uv[t[2]];
+        if (m.double_sided && n.dot(view.eye - P) < 0) n = -n;
+        mat = m.material;
+        brow[x] = static_cast<uint8_t>(m.bag);
+      }
+      const Material& M = sc.materials[mat];
+      Vec3 albedo = M.colour;
+      if (M.texture >= 0) albedo = albedo.cwiseProduct(sc.textures[M.texture].sample(uv.x() * M.uv_scale.x(), uv.y() * M.uv_scale.y()));
+      Vec3 radiance;
+      if (M.emissive) {
+        radiance = albedo;
+      } else {
+        float light = L.ambient * (0.7f + 0.3f * n.y());
+        const float ns = -n.dot(sun_dir);
+        if (ns > 0) light += L.sun * ns * sc.shadow.visibility(P + 0.01f * n, std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns);
+        const Vec3 to_lamp = sc.lamp_pos - P;
+        const float d2 = to_lamp.squaredNorm();
+        const float nl = n.dot(to_lamp) / std::sqrt(d2);
+        if (nl > 0) light += L.lamp * nl / (1.0f + d2 / 9.0f);
+        radiance = albedo * (light * L.exposure);
+      }
+      crow[3 * x + 0] = toSrgb(radiance.x());
+      crow[3 * x + 1] = toSrgb(radiance.y());
+      crow[3 * x + 2] = toSrgb(radiance.z());
+    }
+  }
+
+  // 4. Labels: the box of each bag's visible pixels.
+  std::vector<int> count(sc.bag_count + 1, 0);
+  std::vector<cv::Point> lo_pt(sc.bag_count + 1, cv::Point(w, h)), hi_pt(sc.bag_count + 1, cv::Point(-1, -1));
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* brow = out.bag_ids.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const int b = brow[x];
+      if (!b) continue;
+      ++count[b];
+      lo_pt[b].x = std::min(lo_pt[b].x, x);
+      lo_pt[b].y = std::min(lo_pt[b].y, y);
+      hi_pt[b].x = std::max(hi_pt[b].x, x);
+      hi_pt[b].y = std::max(hi_pt[b].y, y);
+    }
+  }
+  for (int b = 1; b <= sc.bag_count; ++b)
+    if (count[b] >= spec_.min_visible_pixels)
+      out.labels.push_back({cv::Rect(lo_pt[b], hi_pt[b] + cv::Point(1, 1)), "backpack"});
+
+  // 5. The sensor.
+  const uint64_t frame_seed = mixSeed(seed_, static_cast<uint64_t>(index));
+  KinectNoiseModel noise(spec_.noise);
+  out.frame.depth = noise.applyDepth(depth, frame_seed);
+  noise.applyColor(color, frame_seed + 1);
+  out.true_depth = depth;
+  out.frame.color = color;
+  out.frame.camera = cm;
+  out.frame.utime = spec_.start_utime + static_cast<int64_t>(std::llround(index * 1e6 / spec_.frame_rate));
+  out.frame.seq = index;
+  out.frame.source = "synth:" + spec_.name;
+  return out;
+}
+
+void cameraPose(const SequenceSpec& spec, uint64_t seed, int index, Mat3& r_wc, Vec3& t_wc) {
+  const CameraPath& cp = spec.camera;
+  const float t = spec.frames > 1 ? static_cast<float>(index) / (spec.frames - 1) : 0.0f;
+  const float s = t * t * (3 - 2 * t);  // smooth start and stop
+  Vec3 eye = cp.start + s * (cp.end - cp.start);
+  const Vec3 look = cp.look_start + s * (cp.look_end - cp.look_start);
+  const float time = static_cast<float>(index / spec.frame_rate);
+  float yaw = 0, pitch = 0, roll = 0;
+  Rng rng(mixSeed(seed, 0xca3e7a));
+  // A sum of sinusoids with random phases: smooth tremor, the same for every call.
+  auto tremor = [&](float amp) {
+    float v = 0;
+    for (int k = 0; k < 3; ++k) {
+      const float f = static_cast<float>(rng.uniform(0.3, 2.5)), ph = static_cast<float>(rng.uniform(0, 6.2832));
+      v += amp / 3 * std::sin(6.2832f * f * time + ph);
+    }
+    return v;
+  };
+  if (cp.rig == CameraRig::kHandHeld) {
+    eye += Vec3(tremor(cp.jitter_m), tremor(cp.jitter_m), tremor(cp.jitter_m));
+    yaw = tremor(cp.jitter_deg);
+    pitch = tremor(cp.jitter_deg);
+    roll = tremor(cp.jitter_deg) + 1.5f * cp.jitter_deg * static_cast<float>(std::sin(0.7 * time));
+    Rng white(mixSeed(seed, 1000 + index));
+    yaw += static_cast<float>(white.gaussian()) * 0.15f * cp.jitter_deg;
+    pitch += static_cast<float>(white.gaussian()) * 0.15f * cp.jitter_deg;
+  } else {
+    // Robot: smooth and level, a little vibration from the floor.
+    pitch = 0.1f * std::sin(6.2832f * 3.1f * time);
+    roll = 0.1f * std::sin(6.2832f * 2.3f * time + 1.0f);
+  }
+  const Vec3 f = (look - eye).normalized();
+  const Vec3 up(0, 1, 0);
+  const Vec3 right = up.cross(f).normalized();
+  const Vec3 down = -(up - up.dot(f) * f).normalized();
+  Mat3 base;
+  base.col(0) = right;
+  base.col(1) = down;
+  base.col(2) = f;
+  // Tremor in the camera frame (camera y is down, so yaw turns about it).
+  const Mat3 jitter = (Eigen::AngleAxisf(yaw * static_cast<float>(M_PI) / 180, Vec3::UnitY()) *
+                       Eigen::AngleAxisf(pitch * static_cast<float>(M_PI) / 180, Vec3::UnitX()) *
+                       Eigen::AngleAxisf(roll * static_cast<float>(M_PI) / 180, Vec3::UnitZ()))
+                          .toRotationMatrix();
+  r_wc = base * jitter;
+  t_wc = eye;
+}
+
+}  // namespace rgbd::synth

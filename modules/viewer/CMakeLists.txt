@@ -1,0 +1,11 @@
+# rgbd-viewer: software-rendered pictures of frames, segments and detections (report Figures 1 and 3).
+# rgbd_viewer has no LCM (rendering, joining); rgbd_viewer_node wires it to LcmNode for the node and its tests.
+add_library(rgbd_viewer src/render.cpp src/frame_joiner.cpp)
+target_include_directories(rgbd_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rgbd_viewer PUBLIC rgbd_core)
+
+add_library(rgbd_viewer_node src/viewer_node.cpp)
+target_link_libraries(rgbd_viewer_node PUBLIC rgbd_viewer rgbd_node)
+
+add_executable(rgbd-viewer src/main.cpp)
+target_link_libraries(rgbd-viewer PRIVATE rgbd_viewer_node)

@@ -1,0 +1,62 @@
+#pragma once
+// The LCM side of rgbd-viewer: subscribes frames, segments and detections,
+// joins them by seq and writes one panel PNG per Nth joined frame (or shows it
+// in a HighGUI window). Kept out of main.cpp so tests drive it in-process over memq://.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+#include "rgbd/lcm_node.hpp"
+#include "rgbd/viewer/frame_joiner.hpp"
+#include "rgbd/viewer/render.hpp"
+
+namespace rgbd::viewer {
+
+struct ViewerNodeOptions {
+  std::string frame_channel = kFrameChannel;
+  std::string segments_channel = kSegmentsChannel;      ///< "" = do not wait for segments
+  std::string detections_channel = kDetectionsChannel;  ///< "" = do not wait for detections
+  int queue = 4;              ///< messages LCM queues per channel before it drops old ones
+  int join_buffer = 8;        ///< sequence numbers waiting for their missing parts
+  std::string out_dir = "rgbd-viewer-out";
+  int every = 1;              ///< render every Nth joined frame
+  bool display = false;       ///< HighGUI window instead of PNG files
+  int64_t max_frames = 0;     ///< stop after rendering this many (0 = never)
+  std::vector<std::string> panels{"overlay", "labels", "cloud"};
+  PanelOptions panel;
+};
+
+/// Adds the viewer's options (channels, output, views, 3-D viewpoint) to `app`.
+void addViewerOptions(CLI::App& app, ViewerNodeOptions& options);
+
+/// A reason when the options cannot work ("" when they can); --display without DISPLAY is one.
+std::string problem(const ViewerNodeOptions& options);
+
+class ViewerNode {
+ public:
+  /// Subscribes on `node` and creates the output folder; throws std::runtime_error saying why it cannot.
+  ViewerNode(LcmNode& node, ViewerNodeOptions options);
+  ~ViewerNode();
+
+  int64_t joined() const { return joined_; }
+  int64_t rendered() const { return rendered_; }
+  const std::string& lastWritten() const { return last_written_; }
+  const FrameJoiner& joiner() const { return joiner_; }
+  /// True once max_frames panels were rendered.
+  bool done() const { return options_.max_frames > 0 && rendered_ >= options_.max_frames; }
+
+  /// The PNG path of frame `seq` in the output folder.
+  std::string pngPath(int64_t seq) const;
+
+ private:
+  void handle(std::optional<JoinedFrame> joined);
+
+  LcmNode& node_;
+  ViewerNodeOptions options_;
+  FrameJoiner joiner_;
+  int64_t joined_ = 0, rendered_ = 0, dropped_reported_ = 0;
+  std::string last_written_;
+  bool window_open_ = false;
+};
+
+}  // namespace rgbd::viewer

@@ -1,0 +1,138 @@
+// rgbd-viewer's node over LCM's in-process memq:// provider: a frame, its
+// segments and its detections published on their channels become one PNG.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "rgbd/detection_list_t.hpp"
+#include "rgbd/frame_t.hpp"
+#include "rgbd/segment_list_t.hpp"
+#include "rgbd/viewer/viewer_node.hpp"
+#include "scene.hpp"
+#include "test_support.hpp"
+
+using namespace rgbd;
+using namespace rgbd::viewer;
+using namespace rgbd::viewer::test;
+
+namespace {
+
+NodeOptions memq() {
+  NodeOptions o;
+  o.module = "rgbd-viewer";
+  o.lcm_url = "memq://";
+  o.status_period_s = 3600;
+  return o;
+}
+
+void publishAll(LcmNode& node, int64_t seq, bool segments = true, bool detections = true) {
+  const RgbdFrame f = makeFrame(seq);
+  FrameEncoding enc;
+  enc.color = ColorEncoding::kRaw;  // exact pixels through the codec
+  const frame_t fm = encodeFrame(f, enc);
+  node.lcm().publish(kFrameChannel, &fm);
+  if (segments) {
+    const segment_list_t sm = toMessage(makeSegmentation(f));
+    node.lcm().publish(kSegmentsChannel, &sm);
+  }
+  if (detections) {
+    const detection_list_t dm = toMessage(makeDetections(f, f.camera.backProject(235, 100, 1.9)));
+    node.lcm().publish(kDetectionsChannel, &dm);
+  }
+}
+
+void spin(LcmNode& node) {
+  for (int i = 0; i < 20; ++i) node.spinOnce(0);
+}
+
+}  // namespace
+
+TEST(ViewerNode, WritesThePanelOfAJoinedFrame) {
+  rgbd::test::TempDir dir;
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = (dir.path() / "out").string();  // created by the node
+  ViewerNode viewer(node, o);
+  publishAll(node, 42);
+  spin(node);
+  EXPECT_EQ(viewer.rendered(), 1);
+  const std::string path = (dir.path() / "out" / "frame_000042.png").string();
+  EXPECT_EQ(viewer.lastWritten(), path);
+  const cv::Mat png = cv::imread(path, cv::IMREAD_COLOR);  // BGR
+  ASSERT_FALSE(png.empty()) << path;
+  ASSERT_EQ(png.cols, 3 * kWidth);
+  const int top = png.rows - kHeight;
+  const cv::Vec3b c3 = segmentColor(3);
+  EXPECT_EQ(png.at<cv::Vec3b>(top + 100, kBoxA.x), cv::Vec3b(c3[2], c3[1], c3[0]));        // overlay
+  EXPECT_EQ(png.at<cv::Vec3b>(top + 100, kWidth + 70), cv::Vec3b(c3[2], c3[1], c3[0]));    // labels
+  int red = 0;  // the sphere in the 3-D view
+  for (int y = top; y < png.rows; ++y)
+    for (int x = 2 * kWidth; x < png.cols; ++x) red += png.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 255);
+  EXPECT_GT(red, 0);
+  EXPECT_EQ(node.counters().dropped, 0);
+  EXPECT_EQ(node.counters().rejected, 0);
+}
+
+TEST(ViewerNode, CountsUnjoinableFramesAsDroppedAndRendersEveryNth) {
+  rgbd::test::TempDir dir;
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = dir.str();
+  o.every = 2;
+  o.panels = {"overlay"};
+  ViewerNode viewer(node, o);
+  publishAll(node, 1, true, false);  // its detections never come
+  publishAll(node, 2);
+  publishAll(node, 3);
+  publishAll(node, 4);
+  spin(node);
+  EXPECT_EQ(viewer.joined(), 3);
+  EXPECT_EQ(viewer.rendered(), 2);
+  EXPECT_FALSE(std::filesystem::exists(viewer.pngPath(1)));
+  EXPECT_TRUE(std::filesystem::exists(viewer.pngPath(2)));
+  EXPECT_FALSE(std::filesystem::exists(viewer.pngPath(3)));
+  EXPECT_TRUE(std::filesystem::exists(viewer.pngPath(4)));
+  EXPECT_EQ(node.counters().dropped, 1);
+  EXPECT_EQ(cv::imread(viewer.pngPath(2)).cols, kWidth);
+}
+
+TEST(ViewerNode, MalformedMessagesAreRejectedNotRendered) {
+  rgbd::test::TempDir dir;
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = dir.str();
+  ViewerNode viewer(node, o);
+  const uint8_t junk[] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  node.lcm().publish(kSegmentsChannel, junk, sizeof(junk));
+  node.lcm().publish(kDetectionsChannel, junk, sizeof(junk));
+  spin(node);
+  EXPECT_EQ(node.counters().rejected, 2);
+  EXPECT_EQ(viewer.rendered(), 0);
+}
+
+TEST(ViewerNode, FramesOnlyWhenTheOtherChannelsAreOff) {
+  rgbd::test::TempDir dir;
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = dir.str();
+  o.segments_channel = "";
+  o.detections_channel = "";
+  ViewerNode viewer(node, o);
+  publishAll(node, 7, false, false);
+  spin(node);
+  EXPECT_TRUE(std::filesystem::exists(viewer.pngPath(7)));
+}
+
+TEST(ViewerNode, ProgramHelpAndDisplayWithoutX) {
+  const std::string bin = rgbd::test::binDir() + "/rgbd-viewer";
+  const auto help = rgbd::test::runShell(bin + " --help");
+  EXPECT_EQ(help.exit_code, 0) << help.output;
+  EXPECT_NE(help.output.find("--view-yaw"), std::string::npos);
+  const auto display = rgbd::test::runShell("env -u DISPLAY " + bin + " --display --lcm-url memq://");
+  EXPECT_EQ(display.exit_code, 2) << display.output;
+  EXPECT_NE(display.output.find("DISPLAY is not set"), std::string::npos) << display.output;
+  EXPECT_EQ(std::count(display.output.begin(), display.output.end(), '\n'), 1) << display.output;
+  const auto bad = rgbd::test::runShell(bin + " --panels nosuch --lcm-url memq://");
+  EXPECT_NE(bad.exit_code, 0);
+}

@@ -72,13 +72,19 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   return c;
 }
 
+std::vector<std::string> expandCommand(const std::vector<std::string>& command,
+                                       const std::map<std::string, std::string>& vars) {
+  std::vector<std::string> out;
+  for (std::string arg : command) {
+    for (const auto& [name, value] : vars) arg = replaceAll(arg, "{" + name + "}", value);
+    out.push_back(arg);
+  }
+  return out;
+}
+
 std::vector<std::string> expandCommand(const std::vector<std::string>& command, const PipelineConfig& config,
                                        const std::string& config_dir, const std::string& bin_dir) {
-  std::vector<std::string> out;
-  for (const std::string& arg : command)
-    out.push_back(replaceAll(replaceAll(replaceAll(arg, "{log_dir}", config.log_dir), "{config_dir}", config_dir),
-                             "{bin_dir}", bin_dir));
-  return out;
+  return expandCommand(command, {{"log_dir", config.log_dir}, {"config_dir", config_dir}, {"bin_dir", bin_dir}});
 }
 
 }  // namespace rgbd::launcher

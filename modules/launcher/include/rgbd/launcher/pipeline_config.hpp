@@ -1,6 +1,7 @@
 #pragma once
 // The pipeline as the launcher sees it: an ordered list of processes, read
 // from config/pipeline.yaml.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct PipelineConfig {
 /// Reads and checks a pipeline file; throws std::runtime_error with a one-line
 /// reason naming the file and the key.
 PipelineConfig loadPipelineConfig(const std::string& path);
+
+/// Replaces every "{name}" of `vars` in every argument.
+std::vector<std::string> expandCommand(const std::vector<std::string>& command,
+                                       const std::map<std::string, std::string>& vars);
 
 /// Replaces {log_dir}, {config_dir} and {bin_dir} in every argument.
 std::vector<std::string> expandCommand(const std::vector<std::string>& command, const PipelineConfig& config,

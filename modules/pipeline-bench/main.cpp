@@ -1,0 +1,166 @@
+// rgbd-bench: runs the pipeline (config/bench.yaml) on a source at the
+// sensor's 30 Hz and flat out, in fast and paper mode, and measures per stage
+// and end to end (capture time -> detections): throughput, latency
+// p50/p95/p99, dropped frames, CPU and memory of every process.
+#include <sched.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "rgbd/config.hpp"
+#include "rgbd/launcher/supervisor.hpp"
+#include "rgbd/lcm_node.hpp"
+#include "rgbd/pipeline_bench/pipeline_bench.hpp"
+
+namespace fs = std::filesystem;
+using namespace rgbd;
+
+namespace {
+
+struct Recorder {
+  bench::StageTimes* times;
+  void handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    int64_t utime, seq;
+    if (bench::peekStamp(rbuf->data, rbuf->data_size, utime, seq)) times->add(channel, seq, utime, nowMicros());
+  }
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string selfBinDir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? "." : self.parent_path().string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbd-bench: throughput, latency percentiles, drops, CPU and memory of the pipeline, per stage and end "
+               "to end, at 30 Hz and flat out, fast and paper mode"};
+  std::string pipeline_file = configDir() + "/bench.yaml", source = "synthetic:seg01-near", modes = "fast,paper",
+              rates = "30,0", out_dir = "out/bench", lcm_url;
+  double duration = 20, warmup = 3;
+  bool private_network = true;
+  app.add_option("--pipeline", pipeline_file, "Pipeline to measure ({mode}, {rate}, {source} are filled in)")
+      ->capture_default_str();
+  app.add_option("--source", source, "Frame source for kinect-capture (a log, a sequence folder, synthetic:...)")
+      ->capture_default_str();
+  app.add_option("--modes", modes, "Comma-separated: fast, paper")->capture_default_str();
+  app.add_option("--rates", rates, "Comma-separated capture rates in Hz; 0 = flat out")->capture_default_str();
+  app.add_option("--duration", duration, "Seconds measured per run (after the warm-up)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--warmup", warmup, "Seconds ignored at the start of each run")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--out", out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: the project's, in a private network namespace)");
+  app.add_flag("!--host-network", private_network, "Do not enter a private network namespace");
+  if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
+
+  launcher::PipelineConfig base;
+  try {
+    base = launcher::loadPipelineConfig(pipeline_file);
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-bench: " << e.what() << "\n";
+    return 2;
+  }
+  for (const std::string& m : split(modes))
+    if (m != "fast" && m != "paper") {
+      std::cerr << "rgbd-bench: --modes: '" << m << "' is neither fast nor paper\n";
+      return 2;
+    }
+  if (private_network) {
+    if (geteuid() != 0 || unshare(CLONE_NEWNET) != 0 ||
+        std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") != 0) {
+      std::cerr << "rgbd-bench: cannot make a private network namespace (needs root); pass --host-network\n";
+      return 1;
+    }
+  }
+  const std::string url = resolveLcmUrl(lcm_url);
+  setenv("LCM_DEFAULT_URL", url.c_str(), 1);
+  fs::create_directories(out_dir);
+
+  nlohmann::json runs = nlohmann::json::array();
+  const std::vector<std::string> stages = {kFrameChannel, kCloudChannel, kSegmentsChannel, kDetectionsChannel};
+  try {
+    lcm::LCM lcm(url);
+    if (!lcm.good()) throw std::runtime_error("cannot open LCM URL " + url);
+    for (const std::string& mode : split(modes)) {
+      for (const std::string& rate : split(rates)) {
+        const std::string label = mode + "-" + (rate == "0" ? std::string("flat-out") : rate + "hz");
+        launcher::PipelineConfig config = base;
+        config.log_dir = out_dir + "/" + label;
+        for (auto& m : config.modules)
+          m.command = launcher::expandCommand(m.command, {{"mode", mode}, {"rate", rate}, {"source", source},
+                                                          {"log_dir", config.log_dir}});
+        bench::StageTimes times(stages);
+        Recorder recorder{&times};
+        std::vector<lcm::Subscription*> subs;
+        for (const std::string& channel : stages) {
+          subs.push_back(lcm.subscribe(channel, &Recorder::handle, &recorder));
+          subs.back()->setQueueCapacity(100);  // the bench must not be the one dropping
+        }
+        std::cout << "rgbd-bench: " << label << " ..." << std::flush;
+        launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(),
+                                        {"LCM_DEFAULT_URL=" + url});
+        supervisor.startAll();
+        const int64_t start = nowMicros(), measure_from = start + static_cast<int64_t>(warmup * 1e6),
+                      measure_to = measure_from + static_cast<int64_t>(duration * 1e6);
+        std::map<std::string, bench::ProcessSample> first, last;
+        std::map<std::string, double> rss_max;
+        bool sampled_first = false;
+        int64_t next_sample = measure_from;
+        while (nowMicros() < measure_to + 1000000 && supervisor.processes().size()) {  // +1 s for the tail to arrive
+          lcm.handleTimeout(20);
+          for (const std::string& e : supervisor.poll(nowMicros())) std::cout << "\n  " << e;
+          const int64_t now = nowMicros();
+          if (now >= next_sample && now <= measure_to) {
+            for (const auto& p : supervisor.processes()) {
+              if (p.pid <= 0) continue;
+              const bench::ProcessSample s = bench::sampleProcess(p.pid);
+              if (!s.ok) continue;
+              if (!sampled_first) first[p.spec.name] = s;
+              last[p.spec.name] = s;
+              rss_max[p.spec.name] = std::max(rss_max[p.spec.name], s.rss_mb);
+            }
+            sampled_first = true;
+            next_sample = now + 500000;
+          }
+        }
+        supervisor.stopAll();
+        for (auto* s : subs) lcm.unsubscribe(s);
+        nlohmann::json run;
+        run["mode"] = mode;
+        run["rate"] = rate == "0" ? "flat out" : rate + " Hz";
+        run["source"] = source;
+        run["result"] = times.summary(measure_from, measure_to);
+        run["processes"] = nlohmann::json::object();
+        for (const auto& [name, s] : last) {
+          const double cpu = first.count(name) ? (s.cpu_seconds - first[name].cpu_seconds) / duration * 100.0 : 0.0;
+          run["processes"][name] = {{"cpu_percent", std::round(cpu * 10) / 10}, {"rss_mb_max", std::round(rss_max[name] * 10) / 10}};
+        }
+        runs.push_back(run);
+        std::cout << " " << run["result"]["throughput_hz"].get<double>() << " Hz out, end-to-end p99 "
+                  << run["result"]["end_to_end"]["p99_ms"] << " ms" << std::endl;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "\nrgbd-bench: " << e.what() << "\n";
+    return 1;
+  }
+  std::ofstream(out_dir + "/bench.json") << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
+  const std::string table = bench::markdownTable(runs);
+  std::ofstream(out_dir + "/bench.md") << table;
+  std::cout << "\n" << table << "\nrgbd-bench: wrote " << out_dir << "/bench.json and bench.md\n";
+  return 0;
+}

@@ -1,0 +1,1 @@
+rgbd_add_test(NAME pipeline_bench_test SOURCES pipeline_bench_test.cpp LIBS rgbd_pipeline_bench LABELS unit)

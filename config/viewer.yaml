@@ -17,5 +17,5 @@ view_distance: 0      # metres to the scene centre (0 = as far as the real camer
 view_width: 0         # pixels (0 = frame width)
 view_height: 0        # pixels (0 = frame height)
 point_step: 2         # back-project every Nth pixel
-sphere_radius: 0.05   # metres, the best detection's red sphere
+sphere_radius: 0.08   # metres, the best detection's red sphere
 show_unsegmented: true

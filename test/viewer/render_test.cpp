@@ -65,15 +65,38 @@ TEST(Overlay, SegmentBoxesInTheirColoursBestThickRedOthersThin) {
     }
   EXPECT_GT(red, 200);
   EXPECT_GT(light, 20);
-  // The other hypothesis: white, 1 pixel.
-  EXPECT_EQ(img.at<cv::Vec3b>(100, kOtherBox.x), o.hypothesis_color);
-  EXPECT_EQ(img.at<cv::Vec3b>(100, kOtherBox.x + 1), kBackground);
+  // The other hypothesis: white, 1 pixel, dotted (half its edge drawn).
+  int white = 0;
+  for (int y = kOtherBox.y; y < kOtherBox.y + kOtherBox.height; ++y) {
+    white += img.at<cv::Vec3b>(y, kOtherBox.x) == o.hypothesis_color;
+    if (y > kOtherBox.y && y < kOtherBox.y + kOtherBox.height - 1) {  // off the top and bottom edges
+      EXPECT_EQ(img.at<cv::Vec3b>(y, kOtherBox.x + 1), kBackground) << y;
+    }
+  }
+  EXPECT_GT(white, kOtherBox.height * 3 / 10);
+  EXPECT_LT(white, kOtherBox.height * 7 / 10);
   // Ground truth: dashed green, the first dash starting at the corner, gaps in between.
   EXPECT_EQ(img.at<cv::Vec3b>(172, 10), o.truth_color);
   int green = 0;
   for (int y = 170; y < 210; ++y) green += img.at<cv::Vec3b>(y, 10) == o.truth_color;
   EXPECT_GT(green, 15);
   EXPECT_LT(green, 40);
+}
+
+TEST(Overlay, AHypothesisOnItsSegmentsBoxLeavesTheSegmentColourVisible) {
+  const RgbdFrame f = makeFrame();
+  const Segmentation s = makeSegmentation(f);
+  DetectionList d = makeDetections(f, kBestCentroid);
+  d.detections[0].box = kBoxA;  // the other hypothesis exactly on segment 3's box
+  const OverlayOptions o;
+  const cv::Mat img = renderOverlay(f, &s, &d, {}, o);
+  int white = 0, segment = 0;
+  for (int y = kBoxA.y; y < kBoxA.y + kBoxA.height; ++y) {
+    white += img.at<cv::Vec3b>(y, kBoxA.x) == o.hypothesis_color;
+    segment += img.at<cv::Vec3b>(y, kBoxA.x) == segmentColor(3);
+  }
+  EXPECT_GT(white, 20);
+  EXPECT_GT(segment, 20);
 }
 
 TEST(Labels, FalseColoursMatchIdsAtFrameSize) {
@@ -103,6 +126,8 @@ TEST(CloudView, FromTheRealCameraTheSphereLandsWhereTheCameraProjectsTheCentroid
   o.target = Eigen::Vector3f(0, 0, 2);  // on the optical axis, 2 m away: the virtual camera is the real one
   o.distance = 2;
   o.depth_shading = 0;
+  o.normal_shading = 0;  // flat colours, to compare exactly
+  o.sphere_radius = 0.05;
   const cv::Mat img = renderCloudView(f, &s, &d, o);
   ASSERT_EQ(img.size(), cv::Size(kWidth, kHeight));
   EXPECT_EQ(img.at<cv::Vec3b>(100, 235), cv::Vec3b(255, 0, 0));
@@ -123,6 +148,7 @@ TEST(CloudView, TurnedNinetyDegreesTheSphereLandsWhereGeometrySays) {
   o.pitch_deg = 0;
   o.target = Eigen::Vector3f(0, 0, 2);
   o.distance = 2;
+  o.sphere_radius = 0.05;  // 8.8 pixels at 1.7 m
   const cv::Mat img = renderCloudView(f, &s, &d, o);
   // (0.3, -0.2, 2.5) - (2, 0, 2) = (-1.7, -0.2, 0.5): x_v = 0.5, y_v = -0.2, z_v = 1.7.
   const int u = cvRound(300 * 0.5 / 1.7 + 159.5), v = cvRound(300 * -0.2 / 1.7 + 119.5);  // (247.7, 84.2)
@@ -159,6 +185,32 @@ TEST(CloudView, TheTargetLandsAtThePrincipalPointFromAnyViewpoint) {
   }
 }
 
+TEST(CloudView, NormalShadingLightsSurfacesFacingTheViewpoint) {
+  const RgbdFrame f = makeFrame();
+  const Segmentation s = makeSegmentation(f);
+  CloudViewOptions o;
+  o.yaw_deg = 0;
+  o.pitch_deg = 0;
+  o.depth_shading = 0;
+  o.normal_shading = 1.0;
+  o.target = Eigen::Vector3f(0, 0, 2);
+  o.distance = 2;
+  // Box A faces the viewpoint (normal along the line of sight near the axis): almost full colour.
+  const cv::Mat front = renderCloudView(f, &s, nullptr, o);
+  const cv::Vec3b c3 = segmentColor(3), seen = front.at<cv::Vec3b>(100, 70);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(seen[k], c3[k], 0.1 * c3[k] + 1) << k;
+  // Seen from 60 degrees aside the same face is darker: |cos 60| = 0.5 of the light.
+  o.yaw_deg = 60;
+  const Eigen::Vector3f box_a = f.camera.backProject(70, 100, 1.5);
+  const VirtualCamera cam = makeVirtualCamera(f, o);
+  double u, v, z;
+  ASSERT_TRUE(cam.project(box_a, u, v, z));
+  const cv::Vec3b side = renderCloudView(f, &s, nullptr, o).at<cv::Vec3b>(cvRound(v), cvRound(u));
+  const int brightest = std::max({side[0], side[1], side[2]}), full = std::max({c3[0], c3[1], c3[2]});
+  EXPECT_LT(brightest, 0.8 * full);
+  EXPECT_GT(brightest, 0.2 * full);
+}
+
 TEST(CloudView, ImageOnlyDetectionFallsBackToTheDepthInItsBox) {
   const RgbdFrame f = makeFrame();
   DetectionList d;
@@ -184,6 +236,7 @@ TEST(Panel, NoSegmentsNoDetectionsRendersGreyCloudAndBlackLabels) {
   none.seq = f.seq;
   PanelOptions o;
   o.cloud_options.depth_shading = 0;
+  o.cloud_options.normal_shading = 0;
   for (const DetectionList* d : {static_cast<const DetectionList*>(nullptr), static_cast<const DetectionList*>(&none)}) {
     const cv::Mat panel = renderPanel(f, &empty, d, {}, o);
     ASSERT_EQ(panel.type(), CV_8UC3);

@@ -60,10 +60,10 @@ cv::Size frameSize(const RgbdFrame& frame) {
   return {frame.camera.width, frame.camera.height};
 }
 
-void dashedRectangle(cv::Mat& img, const cv::Rect& r, const cv::Scalar& color, int thickness) {
+void dashedRectangle(cv::Mat& img, const cv::Rect& r, const cv::Scalar& color, int thickness, double kDash,
+                     double kGap) {
   const cv::Point corners[4] = {r.tl(), {r.x + r.width - 1, r.y}, {r.x + r.width - 1, r.y + r.height - 1},
                                 {r.x, r.y + r.height - 1}};
-  constexpr double kDash = 6.0, kGap = 4.0;
   for (int i = 0; i < 4; ++i) {
     const cv::Point2d a = corners[i], b = corners[(i + 1) % 4];
     const double len = cv::norm(b - a);
@@ -89,6 +89,12 @@ void boxCaption(cv::Mat& img, const cv::Rect& box, const std::string& text, cons
   const double luma = 0.299 * bg[0] + 0.587 * bg[1] + 0.114 * bg[2];
   const cv::Scalar fg = luma > 128 ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255);
   cv::putText(img, text, {strip.x + 2, strip.y + ts.height + 2}, cv::FONT_HERSHEY_SIMPLEX, scale, fg, 1, cv::LINE_AA);
+}
+
+// Light text with a dark outline, legible over any picture.
+void outlinedText(cv::Mat& img, const std::string& text, cv::Point at, double scale) {
+  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
 }
 
 std::string scoreText(const Detection& d) {
@@ -162,14 +168,15 @@ cv::Mat renderOverlay(const RgbdFrame& frame, const Segmentation* segmentation, 
   if (detections != nullptr && options.show_hypotheses)
     for (const Detection& d : detections->detections)
       if (&d != best && d.box.area() > 0)
-        cv::rectangle(img, d.box, scalar(options.hypothesis_color), options.hypothesis_thickness);
+        // Dotted: a hypothesis often has its segment's box, whose colour then shows between the dots.
+        dashedRectangle(img, d.box, scalar(options.hypothesis_color), options.hypothesis_thickness, 3.0, 3.0);
   if (best != nullptr && best->box.area() > 0) {
     cv::rectangle(img, best->box, scalar(options.best_color), options.best_thickness);
     boxCaption(img, best->box, scoreText(*best), options.best_color, options.font_scale);
   }
   for (const BoxLabel& t : truth) {
     if (t.box.area() <= 0) continue;
-    dashedRectangle(img, t.box, scalar(options.truth_color), 2);
+    dashedRectangle(img, t.box, scalar(options.truth_color), 2, 8.0, 4.0);
     // Truth captions go below the box so they do not cover the detection's.
     const cv::Rect below(t.box.x, t.box.y + t.box.height + 20, t.box.width, 0);
     if (!t.label.empty()) boxCaption(img, below, t.label, options.truth_color, options.font_scale);
@@ -181,11 +188,17 @@ cv::Mat renderLabels(const Segmentation& segmentation, cv::Size size) {
   cv::Mat img(size, CV_8UC3, cv::Scalar::all(0));
   if (!usableLabels(&segmentation)) return img;
   Palette palette;
+  int last_id = 0;
+  cv::Vec3b last_color(0, 0, 0);
   for (int v = 0; v < size.height; ++v) {
     auto* row = img.ptr<cv::Vec3b>(v);
     for (int u = 0; u < size.width; ++u) {
       const int id = labelAt(segmentation, u, v);
-      if (id != 0) row[u] = palette(id);
+      if (id != last_id) {  // runs of one id are the rule: look the colour up once per run
+        last_id = id;
+        last_color = palette(id);
+      }
+      row[u] = last_color;
     }
   }
   return img;
@@ -278,12 +291,37 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
         const int id = labelled ? labelAt(*segmentation, c, r) : 0;
         if (id == 0 && !o.show_unsegmented) continue;
         const float z = dmm / 1000.0f;
+        const Eigen::Vector3f p = frame.camera.backProject(c, r, z);
         double u, v, zv;
-        if (!cam.project(frame.camera.backProject(c, r, z), u, v, zv)) continue;
-        // A splat as wide as the gap to the next back-projected point, seen from here.
+        if (!cam.project(p, u, v, zv)) continue;
+        // A splat as wide as the gap to the next back-projected point, seen from
+        // here, widened for surfaces seen at a slant.
         const double gap_m = z * step / frame.camera.fx;
-        const int size = std::clamp(int(std::ceil(cam.focal * gap_m / zv)), 1, std::max(1, o.max_splat));
-        splats.push_back({float(u), float(v), float(zv), size, id ? palette(id) : o.unsegmented_color});
+        const int size =
+            std::clamp(int(std::ceil(o.splat_scale * cam.focal * gap_m / zv)), 1, std::max(1, o.max_splat));
+        float light = 1.0f;
+        if (o.normal_shading > 0) {
+          // Lambert with the light at the viewpoint: the normal from the depth
+          // image's neighbours; depth edges (a jump over 5%) keep full light.
+          // Neighbours at least 4 pixels away: Kinect depth steps make 1-pixel normals noisy.
+          const int k = std::max(step, 4);
+          const int c0 = std::max(0, c - k), c1 = std::min(frame.depth.cols - 1, c + k);
+          const int r0 = std::max(0, r - k), r1 = std::min(frame.depth.rows - 1, r + k);
+          const float zl = frame.depth.at<uint16_t>(r, c0), zr = frame.depth.at<uint16_t>(r, c1);
+          const float zu = frame.depth.at<uint16_t>(r0, c), zd = frame.depth.at<uint16_t>(r1, c);
+          const float tol = 0.02f * k * dmm / 4;
+          if (zl > 0 && zr > 0 && zu > 0 && zd > 0 && std::fabs(zl - zr) < tol && std::fabs(zu - zd) < tol) {
+            const Eigen::Vector3f dx = frame.camera.backProject(c1, r, zr / 1000.0) - frame.camera.backProject(c0, r, zl / 1000.0);
+            const Eigen::Vector3f dy = frame.camera.backProject(c, r1, zd / 1000.0) - frame.camera.backProject(c, r0, zu / 1000.0);
+            const Eigen::Vector3f n = dx.cross(dy).normalized();
+            const Eigen::Vector3f to_eye = (cam.position - p).normalized();
+            light = float(1.0 - o.normal_shading + o.normal_shading * std::fabs(n.dot(to_eye)));
+          }
+        }
+        const cv::Vec3b& base = id ? palette(id) : o.unsegmented_color;
+        splats.push_back({float(u), float(v), float(zv), size,
+                          cv::Vec3b(cv::saturate_cast<uchar>(base[0] * light), cv::saturate_cast<uchar>(base[1] * light),
+                                    cv::saturate_cast<uchar>(base[2] * light))});
       }
     }
   }
@@ -327,8 +365,7 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
   }
   char buf[96];
   std::snprintf(buf, sizeof(buf), "yaw %.0f  pitch %.0f  %zu points", o.yaw_deg, o.pitch_deg, splats.size());
-  cv::putText(img, buf, {6, cam.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(200, 200, 200), 1,
-              cv::LINE_AA);
+  outlinedText(img, buf, {6, cam.height - 8}, 0.45);
   return img;
 }
 

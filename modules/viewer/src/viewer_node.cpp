@@ -161,7 +161,7 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
     if (key == 'q' || key == 27) LcmNode::requestStop();
   } else {
     const std::string path = pngPath(joined->frame.seq);
-    if (!cv::imwrite(path, panel)) {
+    if (!cv::imwrite(path, panel, {cv::IMWRITE_PNG_COMPRESSION, 1})) {  // fast; these are previews
       node_.reportError("cannot write " + path);
       return;
     }

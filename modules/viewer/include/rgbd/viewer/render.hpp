@@ -38,8 +38,9 @@ struct OverlayOptions {
 };
 
 /// The frame's colour image with every segment's box (in its colour), the other
-/// hypotheses thin, the best detection thick with "method score", and the
-/// labelled ground-truth boxes dashed with their label. Drawn in that order.
+/// hypotheses thin and dotted (a segment's box shows between the dots when they
+/// coincide), the best detection thick with "method score", and the labelled
+/// ground-truth boxes dashed with their label below. Drawn in that order.
 cv::Mat renderOverlay(const RgbdFrame& frame, const Segmentation* segmentation, const DetectionList* detections,
                       const std::vector<BoxLabel>& truth = {}, const OverlayOptions& options = {});
 
@@ -63,11 +64,13 @@ struct CloudViewOptions {
   double focal = 0.0;           ///< virtual focal length, pixels; 0 = the frame camera's fx scaled to width
   int point_step = 2;           ///< back-project every Nth pixel in both directions (1 = all)
   int max_splat = 6;            ///< pixels; upper bound of a point's square splat side
+  double splat_scale = 1.5;     ///< splat side / on-screen gap between neighbours (> 1 closes slanted surfaces)
+  double normal_shading = 0.5;  ///< 0..1; Lambert shading by the depth image's normals, lit from the viewpoint (0 = flat)
   bool show_unsegmented = true; ///< draw points with label 0 in grey
   cv::Vec3b unsegmented_color{128, 128, 128};
   cv::Vec3b background{24, 24, 32};
   double depth_shading = 0.4;   ///< 0..1; far points darkened by up to this fraction, a depth cue
-  double sphere_radius = 0.05;  ///< metres; the best detection's marker
+  double sphere_radius = 0.08;  ///< metres; the best detection's marker
   cv::Vec3b sphere_color{255, 0, 0};
   double min_depth = 0.1, max_depth = 10.0;  ///< metres; depths outside are ignored
 };

@@ -1,0 +1,33 @@
+# kinect-capture: the sources of RGB-D frames (library rgbd_capture, no LCM),
+# the kinect-capture node, and the offline tools rgbd-import / rgbd-export.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
+pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
+find_library(FREENECT_SYNC_LIB freenect_sync REQUIRED)
+
+add_library(rgbd_capture
+  src/frame_source.cpp
+  src/file_sources.cpp
+  src/openni2_source.cpp
+  src/freenect_source.cpp
+  src/encoding_options.cpp)
+target_include_directories(rgbd_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rgbd_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(rgbd_capture PUBLIC rgbd_core
+  PRIVATE ${PCL_LIBRARIES} PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
+
+add_executable(kinect-capture src/main.cpp)
+target_link_libraries(kinect-capture PRIVATE rgbd_capture rgbd_node)
+
+add_executable(rgbd-import tools/rgbd_import.cpp)
+target_link_libraries(rgbd-import PRIVATE rgbd_capture rgbd_node)
+
+add_executable(rgbd-export tools/rgbd_export.cpp)
+target_link_libraries(rgbd-export PRIVATE rgbd_capture rgbd_node)
+
+if(RGBD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench-capture-encoding bench/encoding_bench.cpp)
+  target_link_libraries(bench-capture-encoding PRIVATE rgbd_core benchmark::benchmark)
+  target_compile_definitions(bench-capture-encoding PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
+endif()

@@ -9,3 +9,10 @@ target_link_libraries(rgbd_viewer_node PUBLIC rgbd_viewer rgbd_node)
 
 add_executable(rgbd-viewer src/main.cpp)
 target_link_libraries(rgbd-viewer PRIVATE rgbd_viewer_node)
+
+if(RGBD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(viewer-bench bench/viewer_bench.cpp)
+  target_link_libraries(viewer-bench PRIVATE rgbd_viewer benchmark::benchmark)
+  target_compile_definitions(viewer-bench PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
+endif()

@@ -65,6 +65,9 @@ TEST(Overlay, SegmentBoxesInTheirColoursBestThickRedOthersThin) {
     }
   EXPECT_GT(red, 200);
   EXPECT_GT(light, 20);
+  // The caption is wider than the room right of the box: it moves left to stay inside the picture.
+  EXPECT_EQ(img.at<cv::Vec3b>(kBestBox.y - 3, kBestBox.x - 10), o.best_color);
+  EXPECT_EQ(img.at<cv::Vec3b>(kBestBox.y - 3, kWidth - 1), o.best_color);
   // The other hypothesis: white, 1 pixel, dotted (half its edge drawn).
   int white = 0;
   for (int y = kOtherBox.y; y < kOtherBox.y + kOtherBox.height; ++y) {

@@ -83,7 +83,8 @@ void boxCaption(cv::Mat& img, const cv::Rect& box, const std::string& text, cons
   const int h = ts.height + baseline + 4;
   int y = box.y - h;
   if (y < 0) y = box.y;
-  const cv::Rect strip(box.x, y, ts.width + 4, h);
+  // Kept inside the picture when the box touches its right edge.
+  const cv::Rect strip(std::max(0, std::min(box.x, img.cols - ts.width - 4)), y, ts.width + 4, h);
   cv::rectangle(img, strip, scalar(bg), cv::FILLED);
   // Dark text on light colours, light text on dark ones.
   const double luma = 0.299 * bg[0] + 0.587 * bg[1] + 0.114 * bg[2];
@@ -114,6 +115,29 @@ float medianDepthMetres(const cv::Mat& depth, const cv::Rect& roi, double min_m,
   if (v.empty()) return std::numeric_limits<float>::quiet_NaN();
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2] / 1000.0f;
+}
+
+// The surface tangent at pixel (c, r) along (dc, dr): central difference when
+// both neighbours lie on the same surface as the pixel (depth within 2% per 4
+// pixels), else the one-sided difference that does; false at an isolated point.
+bool tangent(const RgbdFrame& f, int c, int r, int dc, int dr, Eigen::Vector3f& t) {
+  const float z = f.depth.at<uint16_t>(r, c);
+  auto sample = [&](int s, Eigen::Vector3f& p) {
+    const int cc = c + s * dc, rr = r + s * dr;
+    if (cc < 0 || rr < 0 || cc >= f.depth.cols || rr >= f.depth.rows) return false;
+    const float zz = f.depth.at<uint16_t>(rr, cc);
+    if (zz == 0 || std::fabs(zz - z) > 0.005f * (dc + dr) * z) return false;
+    p = f.camera.backProject(cc, rr, zz / 1000.0);
+    return true;
+  };
+  Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();
+  const bool has_lo = sample(-1, lo), has_hi = sample(1, hi);
+  const Eigen::Vector3f mid = f.camera.backProject(c, r, z / 1000.0);
+  if (has_lo && has_hi) t = hi - lo;
+  else if (has_hi) t = hi - mid;
+  else if (has_lo) t = mid - lo;
+  else return false;
+  return true;
 }
 
 const Detection* bestDetection(const DetectionList* detections) {
@@ -301,21 +325,14 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
             std::clamp(int(std::ceil(o.splat_scale * cam.focal * gap_m / zv)), 1, std::max(1, o.max_splat));
         float light = 1.0f;
         if (o.normal_shading > 0) {
-          // Lambert with the light at the viewpoint: the normal from the depth
-          // image's neighbours; depth edges (a jump over 5%) keep full light.
-          // Neighbours at least 4 pixels away: Kinect depth steps make 1-pixel normals noisy.
-          const int k = std::max(step, 4);
-          const int c0 = std::max(0, c - k), c1 = std::min(frame.depth.cols - 1, c + k);
-          const int r0 = std::max(0, r - k), r1 = std::min(frame.depth.rows - 1, r + k);
-          const float zl = frame.depth.at<uint16_t>(r, c0), zr = frame.depth.at<uint16_t>(r, c1);
-          const float zu = frame.depth.at<uint16_t>(r0, c), zd = frame.depth.at<uint16_t>(r1, c);
-          const float tol = 0.02f * k * dmm / 4;
-          if (zl > 0 && zr > 0 && zu > 0 && zd > 0 && std::fabs(zl - zr) < tol && std::fabs(zu - zd) < tol) {
-            const Eigen::Vector3f dx = frame.camera.backProject(c1, r, zr / 1000.0) - frame.camera.backProject(c0, r, zl / 1000.0);
-            const Eigen::Vector3f dy = frame.camera.backProject(c, r1, zd / 1000.0) - frame.camera.backProject(c, r0, zu / 1000.0);
+          const int k = std::max(step, 4);  // Kinect depth steps make 1-pixel normals noisy
+          Eigen::Vector3f dx, dy;
+          if (tangent(frame, c, r, k, 0, dx) && tangent(frame, c, r, 0, k, dy)) {
             const Eigen::Vector3f n = dx.cross(dy).normalized();
             const Eigen::Vector3f to_eye = (cam.position - p).normalized();
             light = float(1.0 - o.normal_shading + o.normal_shading * std::fabs(n.dot(to_eye)));
+          } else {
+            light = float(1.0 - 0.5 * o.normal_shading);  // no surface around it: a middle light
           }
         }
         const cv::Vec3b& base = id ? palette(id) : o.unsegmented_color;

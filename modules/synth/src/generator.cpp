@@ -55,10 +55,25 @@ void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& bar
     C[i] = (a.x() * b.y() - a.y() * b.x()) * inv_area;
   }
   for (int y = y0; y <= y1; ++y) {
-    float e0 = A[0] * x0 + B[0] * y + C[0];
-    float e1 = A[1] * x0 + B[1] * y + C[1];
-    float e2 = A[2] * x0 + B[2] * y + C[2];
-    for (int x = x0; x <= x1; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
+    // The row's covered span from the three edge inequalities A x + (B y + C) >= 0, widened
+    // by a pixel for rounding; the per-pixel test below stays exact.
+    float lo = static_cast<float>(x0), hi = static_cast<float>(x1);
+    bool empty = false;
+    for (int i = 0; i < 3; ++i) {
+      const float k = B[i] * y + C[i];
+      if (A[i] > 1e-12f)
+        lo = std::max(lo, -k / A[i] - 1.0f);
+      else if (A[i] < -1e-12f)
+        hi = std::min(hi, -k / A[i] + 1.0f);
+      else if (k < 0)
+        empty = true;
+    }
+    if (empty || lo > hi) continue;
+    const int xs = std::max(x0, static_cast<int>(std::ceil(lo))), xe = std::min(x1, static_cast<int>(std::floor(hi)));
+    float e0 = A[0] * xs + B[0] * y + C[0];
+    float e1 = A[1] * xs + B[1] * y + C[1];
+    float e2 = A[2] * xs + B[2] * y + C[2];
+    for (int x = xs; x <= xe; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
       if (e0 < 0 || e1 < 0 || e2 < 0) continue;
       const float iz = std::clamp(e0 * s[0].z() + e1 * s[1].z() + e2 * s[2].z(), iz_lo, iz_hi);
       if (!(iz > 0)) continue;
@@ -127,8 +142,7 @@ void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emi
 }
 
 /// Linear radiance to 8-bit sRGB through a table.
-uint8_t toSrgb(float x) {
-  static const std::array<uint8_t, 4097> lut = [] {
+const std::array<uint8_t, 4097> kSrgbLut = [] {
     std::array<uint8_t, 4097> t{};
     for (int i = 0; i <= 4096; ++i) {
       const double l = i / 4096.0;
@@ -136,10 +150,8 @@ uint8_t toSrgb(float x) {
       t[i] = static_cast<uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
     }
     return t;
-  }();
-  const int i = static_cast<int>(std::clamp(x, 0.0f, 1.0f) * 4096.0f);
-  return lut[i];
-}
+}();
+inline uint8_t toSrgb(float x) { return kSrgbLut[static_cast<int>(std::clamp(x, 0.0f, 1.0f) * 4096.0f)]; }
 
 }  // namespace
 
@@ -187,6 +199,24 @@ void Scene::buildShadowMap(const Vec3& d, int n) {
   }
 }
 
+void buildFloorLightMap(Scene& sc) {
+  FloorLightMap& fl = sc.floor_light;
+  const float texel = 0.01f;
+  fl.x0 = sc.room_min.x();
+  fl.z0 = sc.room_min.z();
+  fl.inv_texel = 1.0f / texel;
+  fl.nx = static_cast<int>(std::ceil((sc.room_max.x() - sc.room_min.x()) / texel)) + 2;
+  fl.nz = static_cast<int>(std::ceil((sc.room_max.z() - sc.room_min.z()) / texel)) + 2;
+  fl.lit.resize(static_cast<size_t>(fl.nx) * fl.nz);
+  const float ns = std::max(1e-3f, -sc.shadow.dir.y());
+  const float slope = std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns;
+  for (int iz = 0; iz < fl.nz; ++iz)
+    for (int ix = 0; ix < fl.nx; ++ix) {
+      const Vec3 p(fl.x0 + (ix + 0.5f) * texel, 0.01f, fl.z0 + (iz + 0.5f) * texel);
+      fl.lit[static_cast<size_t>(iz) * fl.nx + ix] = static_cast<uint8_t>(sc.shadow.visibility(p, slope) * 255.0f + 0.5f);
+    }
+}
+
 SequenceGenerator::SequenceGenerator(const SequenceSpec& spec, uint64_t seed)
     : spec_(spec), seed_(seed), scene_(buildScene(spec, seed)) {}
 SequenceGenerator::~SequenceGenerator() = default;
@@ -209,7 +239,10 @@ SynthFrame SequenceGenerator::render(int index) const {
   view.w = cm.width;
   view.h = cm.height;
   const int w = view.w, h = view.h;
-  std::unique_ptr<Pixel[]> g(new Pixel[static_cast<size_t>(w) * h]);
+  // Reused per thread: a fresh 6 MB buffer per frame costs page faults.
+  thread_local std::vector<Pixel> gbuf;
+  gbuf.resize(static_cast<size_t>(w) * h);
+  Pixel* g = gbuf.data();
 
   // 1. The room: the exit point of the ray from inside the box.
   const Vec3& lo = sc.room_min;
@@ -299,7 +332,11 @@ SynthFrame SequenceGenerator::render(int index) const {
       } else {
         float light = L.ambient * (0.7f + 0.3f * n.y());
         const float ns = -n.dot(sun_dir);
-        if (ns > 0) light += L.sun * ns * sc.shadow.visibility(P + 0.01f * n, std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns);
+        if (ns > 0 && L.sun > 0) {
+          const float vis = (p.mesh < 0 && p.tri == 2) ? sc.floor_light.visibility(P.x(), P.z())
+                                                        : sc.shadow.visibility(P + 0.01f * n, std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns);
+          light += L.sun * ns * vis;
+        }
         const Vec3 to_lamp = sc.lamp_pos - P;
         const float d2 = to_lamp.squaredNorm();
         const float nl = n.dot(to_lamp) / std::sqrt(d2);

@@ -119,12 +119,13 @@ const std::map<std::string, std::function<SequenceSpec()>>& table() {
       {"seg04-umbrella",
        [] {
          SequenceSpec s = base("seg04-umbrella", "bag on the floor partly hidden behind an open umbrella (hand-held)");
-         s.umbrellas.push_back({V2(-0.3f, 2.35f), 0.5f, 30, 15, V3(0.02f, 0.02f, 0.05f)});
+         s.umbrellas.push_back({V2(-0.42f, 2.45f), 0.48f, 25, 50, V3(0.02f, 0.02f, 0.05f)});
+         s.shelves.push_back({V2(-1.6f, 7.8f), 0, 1.2f, 1.8f});
          s.desks.push_back({V2(1.4f, 3.6f), -20, 1.4f, 0.7f, 0.74f, true, true, V3(0.45f, 0.3f, 0.16f)});
          BagSpec b = floorBag(-0.05f, 3.0f, 10);
          b.body = V3(0.05f, 0.2f, 0.08f);
          s.bags.push_back(b);
-         s.camera = handHeld(V3(-0.5f, 1.2f, 0.3f), V3(0.5f, 1.25f, 0.9f), V3(-0.1f, 0.3f, 3.0f), V3(0.0f, 0.3f, 3.0f));
+         s.camera = handHeld(V3(-0.05f, 1.2f, 0.3f), V3(0.6f, 1.25f, 0.9f), V3(-0.1f, 0.3f, 3.0f), V3(0.0f, 0.3f, 3.0f));
          return s;
        }},
       {"seg05-desk-leg",
@@ -255,7 +256,7 @@ const std::map<std::string, std::function<SequenceSpec()>>& table() {
          s.chairs.push_back({V2(-1.0f, 2.3f), 160, V3(0.05f, 0.05f, 0.06f)});
          s.chairs.push_back({V2(0.8f, 3.2f), 200, V3(0.2f, 0.05f, 0.05f)});
          s.shelves.push_back({V2(0.0f, 7.8f), 0, 1.2f, 1.8f});
-         s.umbrellas.push_back({V2(0.3f, 2.2f), 0.45f, 40, -20, V3(0.3f, 0.02f, 0.02f)});
+         s.umbrellas.push_back({V2(0.6f, 2.4f), 0.45f, 35, -60, V3(0.3f, 0.02f, 0.02f)});
          cubicleRow(s, -0.6f, -3.0f, 5.0f, 5.0f, V3(0.16f, 0.2f, 0.26f));
          s.clutter = 16;
          s.posters = 5;

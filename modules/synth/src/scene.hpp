@@ -101,6 +101,22 @@ struct ShadowMap {
   float inv_texel = 50.0f;
 };
 
+/// The sun's visibility on the floor, precomputed (the scene is static): most pixels are
+/// floor, and one bilinear byte lookup is far cheaper than a shadow-map PCF per pixel.
+struct FloorLightMap {
+  float x0 = 0, z0 = 0, inv_texel = 100.0f;
+  int nx = 0, nz = 0;
+  std::vector<uint8_t> lit;  ///< 255 = lit
+  float visibility(float x, float z) const {
+    const float fx = (x - x0) * inv_texel - 0.5f, fz = (z - z0) * inv_texel - 0.5f;
+    const int ix = static_cast<int>(fx), iz = static_cast<int>(fz);
+    if (fx < 0 || fz < 0 || ix + 1 >= nx || iz + 1 >= nz) return 1.0f;
+    const float ax = fx - ix, az = fz - iz;
+    const uint8_t* r = lit.data() + static_cast<size_t>(iz) * nx + ix;
+    return ((1 - az) * ((1 - ax) * r[0] + ax * r[1]) + az * ((1 - ax) * r[nx] + ax * r[nx + 1])) * (1.0f / 255.0f);
+  }
+};
+
 class Scene {
  public:
   std::vector<Mesh> meshes;
@@ -111,6 +127,7 @@ class Scene {
   int bag_count = 0;
   Vec3 lamp_pos{0, 2.5f, 2};
   ShadowMap shadow;
+  FloorLightMap floor_light;
 
   int addMaterial(const Material& m) {
     materials.push_back(m);
@@ -127,6 +144,9 @@ class Scene {
   }
   void buildShadowMap(const Vec3& dir, int size);
 };
+
+/// Precomputes Scene::floor_light from the shadow map (generator.cpp).
+void buildFloorLightMap(Scene& scene);
 
 /// Builds the scene of a spec (scene_builder.cpp).
 std::unique_ptr<Scene> buildScene(const SequenceSpec& spec, uint64_t seed);

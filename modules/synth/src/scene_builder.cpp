@@ -64,6 +64,7 @@ class Builder {
     const Vec3 mid = 0.5f * (spec_.room_min + spec_.room_max);
     s_->lamp_pos = Vec3(mid.x(), spec_.room_max.y() - 0.3f, std::min(spec_.camera.start.z() + 2.0f, spec_.room_max.z() - 0.5f));
     s_->buildShadowMap(spec_.lighting.sun_dir, 1024);
+    buildFloorLightMap(*s_);
     return std::move(s_);
   }
 
@@ -222,7 +223,7 @@ class Builder {
   }
 
   void umbrella(const UmbrellaSpec& u) {
-    const float open = 62.0f * static_cast<float>(M_PI) / 180;  // half-angle of the canopy
+    const float open = 48.0f * static_cast<float>(M_PI) / 180;  // half-angle of the canopy
     const float rs = u.radius / std::sin(open);
     Mesh canopy = makeGrid(48, 10, [&](float a, float b) {
       const float phi = 6.2832f * a;

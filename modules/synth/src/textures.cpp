@@ -58,15 +58,15 @@ void fillRect(Texture& t, float u0, float v0, float u1, float v1, const Vec3& c)
 }  // namespace
 
 Texture carpetTexture(uint64_t seed) {
-  Texture t = make(256, 256);
+  Texture t = make(128, 128);  // small enough to stay in cache: the floor is most of the image
   Rng rng(seed);
-  for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x) {
-      const float u = x / 256.0f, v = y / 256.0f;
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 128; ++x) {
+      const float u = x / 128.0f, v = y / 128.0f;
       const float blot = fbm(u, v, 4, 4, seed);
       const float speck = static_cast<float>(rng.uniform());
       const float g = 0.75f + 0.35f * blot + 0.25f * (speck - 0.5f);
-      t.texels[y * 256 + x] = Vec3(g, g, g * (0.97f + 0.06f * speck));
+      t.texels[y * 128 + x] = Vec3(g, g, g * (0.97f + 0.06f * speck));
     }
   return t;
 }

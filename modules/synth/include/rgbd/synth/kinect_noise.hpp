@@ -26,7 +26,7 @@ struct KinectNoiseSpec {
   int misregistration_dx = 2;         ///< depth image shifted right by this many pixels vs colour
   int misregistration_dy = 1;         ///< ... and down
   double color_sigma = 2.5;           ///< colour noise std, 8-bit levels
-  bool color_blur = true;             ///< the Kinect RGB camera is soft: 3x3 Gaussian blur
+  bool color_blur = true;             ///< the Kinect RGB camera is soft: 3x3 binomial blur
 
   /// Depth std (metres) predicted at depth z (noise + quantisation, first order).
   double sigmaAt(double z_m) const;

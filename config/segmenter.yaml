@@ -1,9 +1,9 @@
 # segmenter (report 3.2). Keys are the program's long options ('_' or '-').
 mode: fast                  # fast: organized grid + plane removal + merging; paper: k-d tree + union-find
 distance_threshold: 0.015   # metres between joined neighbours (fast: times max(1, z^2), Kinect noise grows with z^2)
-normal_dot_threshold: 0.93  # minimum dot product of joined unit normals (0.93 ~ 21 degrees)
-lab_threshold: 18           # maximum CIE76 Lab distance (Delta E) of joined neighbours
-min_points: 40              # cloud points; smaller segments are dropped
+normal_dot_threshold: 0.985 # minimum dot product of joined unit normals (0.985 ~ 10 degrees; tuned on mOSD)
+lab_threshold: 40           # maximum CIE76 Lab distance (Delta E) of joined neighbours (tuned on mOSD)
+min_points: 100             # cloud points; smaller segments are dropped
 max_points: 0               # cloud points; larger segments are dropped (0 = no limit)
 # fast mode: plane removal (RANSAC)
 remove_planes: true

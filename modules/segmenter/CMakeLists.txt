@@ -24,3 +24,6 @@ if(RGBD_BUILD_BENCHMARKS)
   target_link_libraries(segment-bench PRIVATE rgbd_segmenter rgbd_segment_comparators benchmark::benchmark)
   target_compile_definitions(segment-bench PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()
+
+add_executable(segmenter src/main.cpp)
+target_link_libraries(segmenter PRIVATE rgbd_segmenter rgbd_node)

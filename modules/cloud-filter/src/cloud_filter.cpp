@@ -273,8 +273,15 @@ FilteredCloud CloudFilter::computePaper(const RgbdFrame& frame) const {
   out.cloud->points.reserve(smoothed.size());
   for (CloudPoint p : smoothed.points) {
     if (!finitePoint(p)) continue;
-    const Eigen::Vector3f n(p.normal_x, p.normal_y, p.normal_z);
-    if (!n.allFinite()) {
+    Eigen::Vector3f n(p.normal_x, p.normal_y, p.normal_z);
+    const float len = n.norm();
+    if (n.allFinite() && len > 1e-6f) {  // MLS normals are not always unit length
+      n /= len;
+      p.normal_x = n.x();
+      p.normal_y = n.y();
+      p.normal_z = n.z();
+    }
+    if (!n.allFinite() || !(len > 1e-6f)) {
       p.normal_x = p.normal_y = p.normal_z = kNaN;
     } else if (n.dot(p.getVector3fMap()) > 0) {
       p.normal_x = -p.normal_x;

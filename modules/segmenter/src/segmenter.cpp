@@ -299,10 +299,19 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
   const float min_dot = static_cast<float>(params_.normal_dot_threshold);
   const float lab2 = static_cast<float>(params_.lab_threshold * params_.lab_threshold);
   const float dist = static_cast<float>(params_.distance_threshold);
+  // Close in space; or, on a surface seen at a grazing angle (grid neighbours
+  // far apart in depth), up to kGrazing times farther when each point lies on
+  // the other's tangent plane. An occlusion edge fails both: the points are
+  // far apart and off each other's plane.
+  constexpr float kGrazing = 4.0f;
   auto continuous = [&](const CloudPoint& p, const CloudPoint& q) {
     const float z2 = std::max(1.0f, p.z * p.z);
     const float t = dist * z2;
-    return (p.getVector3fMap() - q.getVector3fMap()).squaredNorm() < t * t;
+    const Eigen::Vector3f d = q.getVector3fMap() - p.getVector3fMap();
+    const float d2 = d.squaredNorm();
+    if (d2 < t * t) return true;
+    if (!(d2 < kGrazing * kGrazing * t * t)) return false;
+    return std::fabs(normalOf(p).dot(d)) < 0.5f * t && std::fabs(normalOf(q).dot(d)) < 0.5f * t;  // NaN fails
   };
   DisjointSets sets(n);
   for (int r = 0; r < h; ++r) {

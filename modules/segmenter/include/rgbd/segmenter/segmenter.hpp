@@ -25,9 +25,9 @@ struct SegmenterParams {
   bool paper_mode = false;
   // The report's three criteria (both modes).
   double distance_threshold = 0.015;   ///< metres between neighbours; fast mode scales it by max(1, z^2) (Kinect noise)
-  double normal_dot_threshold = 0.93;  ///< minimum dot product of the two unit normals (0.93 ~ 21 degrees)
-  double lab_threshold = 18.0;         ///< maximum CIE76 Lab distance (Delta E) between neighbours
-  int min_points = 40;                 ///< cloud points; smaller components are dropped
+  double normal_dot_threshold = 0.985; ///< minimum dot product of the two unit normals (0.985 ~ 10 degrees)
+  double lab_threshold = 40.0;         ///< maximum CIE76 Lab distance (Delta E) between neighbours
+  int min_points = 100;                ///< cloud points; smaller components are dropped
   int max_points = 0;                  ///< cloud points; larger components are dropped (0 = no limit)
   // fast mode: plane removal
   bool remove_planes = true;

@@ -1,0 +1,56 @@
+// segmenter: RGBD_CLOUD (rgbd::point_cloud_t) -> RGBD_SEGMENTS (rgbd::segment_list_t).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
+#include "rgbd/config.hpp"
+#include "rgbd/lcm_node.hpp"
+#include "rgbd/point_cloud_t.hpp"
+#include "rgbd/segment_list_t.hpp"
+#include "rgbd/segmenter/segmenter.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app("segmenter: segments filtered point clouds into object hypotheses (report 3.2)");
+  rgbd::NodeOptions node_options;
+  node_options.module = "segmenter";
+  rgbd::SegmenterParams params;
+  std::string in_channel = rgbd::kCloudChannel, out_channel = rgbd::kSegmentsChannel;
+  int queue = 1, label_zlib = 1;
+  rgbd::addNodeOptions(app, node_options);
+  app.add_option("--input-channel", in_channel, "channel of rgbd::point_cloud_t")->capture_default_str();
+  app.add_option("--output-channel", out_channel, "channel of rgbd::segment_list_t")->capture_default_str();
+  app.add_option("--queue", queue, "clouds queued before old ones are dropped (1-2 for frame streams)")
+      ->check(CLI::Range(1, 30))
+      ->capture_default_str();
+  app.add_option("--label-zlib", label_zlib, "zlib level of the label image (-1 = raw)")
+      ->check(CLI::Range(-1, 9))
+      ->capture_default_str();
+  rgbd::addSegmenterOptions(app, params);
+  rgbd::enableYamlConfig(app, "segmenter");
+  if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
+  if (const std::string why = params.problem(); !why.empty()) {
+    std::cerr << "segmenter: " << why << "\n";
+    return 2;
+  }
+  try {
+    rgbd::Segmenter segmenter(params);
+    rgbd::LcmNode node(node_options);
+    node.subscribe<rgbd::point_cloud_t>(
+        in_channel,
+        [&](const rgbd::point_cloud_t& msg) {
+          try {
+            rgbd::Segmentation s = segmenter.compute(rgbd::fromMessage(msg));
+            s.utime = msg.utime;
+            s.seq = msg.seq;
+            node.publish(out_channel, rgbd::toMessage(s, label_zlib));
+          } catch (const std::exception& e) {
+            node.reportError(std::string("cloud ") + std::to_string(msg.seq) + ": " + e.what());
+          }
+        },
+        queue);
+    return node.run();
+  } catch (const std::exception& e) {
+    std::cerr << "segmenter: " << e.what() << "\n";
+    return 1;
+  }
+}

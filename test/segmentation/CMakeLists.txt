@@ -1,0 +1,10 @@
+# Tests of cloud-filter and segmenter (report 3.1-3.2).
+if(NOT TARGET rgbd_segmenter)
+  message(STATUS "test/segmentation: rgbd_segmenter not built (RGBD_MODULES); skipped")
+  return()
+endif()
+rgbd_add_test(NAME segmentation_test
+  SOURCES disjoint_sets_test.cpp synthetic_scene_test.cpp bad_input_test.cpp mosd_test.cpp conversion_test.cpp
+  LIBS rgbd_segmenter
+  LABELS segmentation
+  TIMEOUT 120)

@@ -1,0 +1,92 @@
+// point_cloud_t <-> FilteredCloud, and Segmentation -> segment_list_t, through real LCM encoding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
+#include "rgbd/message_validation.hpp"
+#include "rgbd/point_cloud_t.hpp"
+#include "rgbd/segment_list_t.hpp"
+#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "synthetic_scene.hpp"
+
+namespace {
+
+template <class T>
+T roundTrip(const T& msg) {
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  EXPECT_EQ(msg.encode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  T out;
+  const std::string why = rgbd::decodeAndValidate(buf.data(), buf.size(), out);
+  EXPECT_EQ(why, "");
+  return out;
+}
+
+}  // namespace
+
+TEST(Conversion, OrganizedCloudSurvivesTheMessage) {
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  rgbd::RgbdFrame frame = scene.frame;
+  frame.seq = 42;
+  frame.utime = 1700000000000000;
+  const rgbd::FilteredCloud cloud = rgbd::CloudFilter(rgbd::CloudFilterParams{}).compute(frame);
+  const rgbd::point_cloud_t msg = roundTrip(rgbd::toMessage(cloud));
+  EXPECT_EQ(msg.seq, 42);
+  EXPECT_EQ(msg.utime, 1700000000000000);
+  EXPECT_EQ(msg.width, 320);
+  EXPECT_EQ(msg.height, 240);
+  EXPECT_EQ(msg.grid_step, 2);
+  EXPECT_EQ(msg.num_normals, msg.num_points);
+  EXPECT_LT(msg.getEncodedSize(), 4 * 1024 * 1024) << "step 2 must fit udpm's 4 MiB receive buffer";
+  const rgbd::FilteredCloud back = rgbd::fromMessage(msg);
+  ASSERT_EQ(back.cloud->size(), cloud.cloud->size());
+  EXPECT_EQ(back.grid_step, 2);
+  int finite = 0;
+  for (size_t i = 0; i < cloud.cloud->size(); ++i) {
+    const auto& a = cloud.cloud->points[i];
+    const auto& b = back.cloud->points[i];
+    if (!std::isfinite(a.z)) {
+      EXPECT_FALSE(std::isfinite(b.z));
+      continue;
+    }
+    ++finite;
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.z, b.z);
+    EXPECT_EQ(a.rgba & 0xFFFFFFu, b.rgba);
+    if (std::isfinite(a.normal_x)) EXPECT_EQ(a.normal_x, b.normal_x);
+  }
+  EXPECT_GT(finite, 20000);  // the table and boxes fill the lower half
+  // Segmenting the received cloud gives the same result as the local one.
+  rgbd::Segmenter seg(rgbd::FrameSegmenterParams::fromConfig().segmenter);
+  const rgbd::Segmentation s1 = seg.compute(cloud), s2 = seg.compute(back);
+  ASSERT_EQ(s1.segments.size(), s2.segments.size());
+  const rgbd::segment_list_t list = roundTrip(rgbd::toMessage(s2));
+  EXPECT_EQ(list.num_segments, static_cast<int>(s1.segments.size()));
+  EXPECT_EQ(list.seq, 42);
+  EXPECT_EQ(list.label_step, 2);
+}
+
+TEST(Conversion, UnorganizedCloudHasNoNaN) {
+  const auto scene = rgbd::synthetic::makeTwoBoxScene(160, 120);
+  rgbd::CloudFilterParams p;
+  p.paper_mode = true;
+  const rgbd::FilteredCloud cloud = rgbd::CloudFilter(p).compute(scene.frame);
+  ASSERT_GT(cloud.cloud->size(), 100u);
+  const rgbd::point_cloud_t msg = roundTrip(rgbd::toMessage(cloud));
+  EXPECT_EQ(msg.height, 1);
+  EXPECT_EQ(msg.grid_step, 0);
+  EXPECT_EQ(msg.filter_mode, int8_t{rgbd::point_cloud_t::MODE_PAPER});
+  for (int i = 0; i < msg.num_points; ++i) ASSERT_TRUE(std::isfinite(msg.z[i]));
+  const rgbd::FilteredCloud back = rgbd::fromMessage(msg);
+  EXPECT_FALSE(back.organized());
+  EXPECT_TRUE(back.paper_mode);
+}
+
+TEST(Conversion, InconsistentMessageIsRejected) {
+  rgbd::point_cloud_t msg;
+  msg.num_points = 3;
+  msg.width = 3;
+  msg.height = 1;
+  msg.x.resize(2);
+  EXPECT_THROW(rgbd::fromMessage(msg), std::invalid_argument);
+}

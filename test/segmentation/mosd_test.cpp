@@ -1,0 +1,43 @@
+// The real mOSD frames (Kinect, hand-labelled segments): the fast pipeline
+// must reach the overlap it was tuned to, well above PCL's organized
+// segmentation on the same frames (see modules/segmenter/README.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/segmenter/segmentation_eval.hpp"
+#include "test_support.hpp"
+
+TEST(Mosd, FastModeReachesTheStatedOverlap) {
+  RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
+  const std::filesystem::path dir = std::filesystem::path(first).parent_path();
+  rgbd::FrameSegmenter seg(rgbd::FrameSegmenterParams::fromConfig());
+  rgbd::SegmentationScore total;
+  int frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".pcd") continue;
+    cv::Mat gt;
+    const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(e.path().string(), &gt);
+    ASSERT_FALSE(gt.empty()) << e.path();
+    const rgbd::SegmentationScore s = rgbd::scoreSegmentation(rgbd::fullResolutionLabels(seg.compute(frame), frame.depth), gt);
+    EXPECT_GT(s.weightedOverlap(), 0.5) << e.path();
+    total += s;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 16);
+  EXPECT_EQ(total.gt_segments, 99);
+  // Measured 0.889 / 0.949; PCL organized 0.581 / 0.485, PCL LCCP 0.635 / 0.646.
+  EXPECT_GE(total.weightedOverlap(), 0.85);
+  EXPECT_GE(total.recall(), 0.90);
+}
+
+TEST(Mosd, UnorganizedTest43IsPutBackOnTheGrid) {
+  RGBD_REQUIRE_SHARED_DATA(path, "mosd/test43.pcd");
+  cv::Mat gt;
+  const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(path, &gt);
+  EXPECT_EQ(frame.depth.size(), cv::Size(640, 480));
+  EXPECT_GT(cv::countNonZero(frame.depth), 150000);  // 170,986 points, a few share a pixel
+  EXPECT_GT(cv::countNonZero(gt), 150000);
+}

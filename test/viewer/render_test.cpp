@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "rgbd/viewer/render.hpp"
 #include "scene.hpp"
+#include "test_support.hpp"
 
 using namespace rgbd;
 using namespace rgbd::viewer;
@@ -278,4 +280,44 @@ TEST(Panel, ViewsSideBySideAndWrittenAsBgr) {
   const cv::Mat bgr = toBgr(panel);
   const cv::Vec3b c = segmentColor(3);
   EXPECT_EQ(bgr.at<cv::Vec3b>(100, kWidth + 70), cv::Vec3b(c[2], c[1], c[0]));
+}
+
+// The real TUM frame (Kinect depth, holes and all): seen from the real camera,
+// every labelled point lands on its own pixel in its segment's colour.
+TEST(CloudView, RealTumFrameFromTheRealCameraReproducesTheLabelImage) {
+  RGBD_REQUIRE_SHARED_DATA(color_path, "tum/TUM_color.png");
+  RGBD_REQUIRE_SHARED_DATA(depth_path, "tum/TUM_depth.png");
+  RgbdFrame f;  // the default camera is TUM's: fx = fy = 525, cx = 319.5, cy = 239.5
+  cv::cvtColor(cv::imread(color_path, cv::IMREAD_COLOR), f.color, cv::COLOR_BGR2RGB);
+  f.depth = depthToMillimetres(cv::imread(depth_path, cv::IMREAD_UNCHANGED), 5000.0);
+  ASSERT_EQ(f.depth.size(), cv::Size(640, 480));
+  // A stand-in segmentation: 0.5 m depth bands, label = band + 1.
+  Segmentation s;
+  s.labels = cv::Mat(f.depth.size(), CV_16UC1, cv::Scalar(0));
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u)
+      if (const uint16_t d = f.depth.at<uint16_t>(v, u); d > 0) s.labels.at<uint16_t>(v, u) = 1 + d / 500;
+  CloudViewOptions o;
+  o.yaw_deg = 0;
+  o.pitch_deg = 0;  // the default target is on the optical axis at the real camera's distance
+  o.point_step = 1;
+  o.depth_shading = 0;
+  o.normal_shading = 0;
+  const VirtualCamera cam = makeVirtualCamera(f, o);
+  EXPECT_NEAR(cam.position.norm(), 0, 1e-5);
+  const cv::Mat img = renderCloudView(f, &s, nullptr, o);
+  int checked = 0, same = 0;
+  for (int v = 1; v < 479 - 20; ++v)  // the bottom rows carry the caption
+    for (int u = 1; u < 639; ++u) {
+      const int id = s.labels.at<uint16_t>(v, u);
+      if (id == 0 || f.depth.at<uint16_t>(v, u) > 10000) continue;
+      bool interior = true;  // away from label edges, where a neighbour's splat may cover it
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) interior &= s.labels.at<uint16_t>(v + dv, u + du) == id;
+      if (!interior) continue;
+      ++checked;
+      same += img.at<cv::Vec3b>(v, u) == segmentColor(id);
+    }
+  EXPECT_GT(checked, 200000);
+  EXPECT_GE(same, 0.999 * checked) << same << " of " << checked;  // all of them here
 }

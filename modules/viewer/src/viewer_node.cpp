@@ -152,20 +152,26 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
   }
   if (!joined) return;
   if (joined_++ % options_.every != 0 || done()) return;
-  const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segmentation ? &*joined->segmentation : nullptr,
-                                          joined->detections ? &*joined->detections : nullptr, {}, options_.panel));
-  ++rendered_;
-  if (options_.display) {
-    cv::imshow(kWindow, panel);
-    const int key = cv::waitKey(1);
-    if (key == 'q' || key == 27) LcmNode::requestStop();
-  } else {
-    const std::string path = pngPath(joined->frame.seq);
-    if (!cv::imwrite(path, panel, {cv::IMWRITE_PNG_COMPRESSION, 1})) {  // fast; these are previews
-      node_.reportError("cannot write " + path);
-      return;
+  // Called from LCM's C callback: nothing may escape from here.
+  try {
+    const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segmentation ? &*joined->segmentation : nullptr,
+                                            joined->detections ? &*joined->detections : nullptr, {}, options_.panel));
+    if (options_.display) {
+      cv::imshow(kWindow, panel);
+      const int key = cv::waitKey(1);
+      if (key == 'q' || key == 27) LcmNode::requestStop();
+    } else {
+      const std::string path = pngPath(joined->frame.seq);
+      if (!cv::imwrite(path, panel, {cv::IMWRITE_PNG_COMPRESSION, 1})) {  // fast; these are previews
+        node_.reportError("cannot write " + path);
+        return;
+      }
+      last_written_ = path;
     }
-    last_written_ = path;
+    ++rendered_;
+  } catch (const std::exception& e) {
+    node_.reportError("rendering frame " + std::to_string(joined->frame.seq) + ": " + e.what());
+    return;
   }
   if (done()) LcmNode::requestStop();
 }

@@ -22,3 +22,13 @@ if(RGBD_BUILD_BENCHMARKS)
   add_executable(bench_synth bench/bench_synth.cpp)
   target_link_libraries(bench_synth PRIVATE rgbd_synth benchmark::benchmark)
 endif()
+
+# The per-pixel loops use floor/round a lot: SSE4.1 has instructions for them (x86-64-v2:
+# every x86-64 CPU since ~2009). Other architectures build with the defaults.
+include(CheckCXXCompilerFlag)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  check_cxx_compiler_flag(-march=x86-64-v2 RGBD_SYNTH_HAVE_X86_64_V2)
+  if(RGBD_SYNTH_HAVE_X86_64_V2)
+    target_compile_options(rgbd_synth PRIVATE -march=x86-64-v2)
+  endif()
+endif()

@@ -56,7 +56,7 @@ TEST(ViewerProgram, ReplaysALogIntoPngs) {
   const auto r = rgbd::test::runShell("timeout 20 " + viewerProgram() + " --lcm-url 'file://" + log +
                                       "?speed=0' --out " + out + " --max-frames 3 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("received 9,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rendered 3,"), std::string::npos) << r.output;
   for (const char* name : {"frame_000001.png", "frame_000002.png", "frame_000003.png"}) {
     const cv::Mat png = cv::imread(out + "/" + name);
     ASSERT_FALSE(png.empty()) << name << "\n" << r.output;
@@ -72,5 +72,13 @@ TEST(ViewerProgram, DisplaysInAWindowOnAVirtualXServer) {
                                       "?speed=0' --max-frames 2 2>&1");
   // It exits by itself only after showing --max-frames panels (else timeout says 124).
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("received 6,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rendered 2,"), std::string::npos) << r.output;
+}
+
+TEST(ViewerProgram, WindowOpenWithoutFramesStopsCleanlyOnSigterm) {
+  if (rgbd::test::runShell("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const auto r = rgbd::test::runShell("timeout 30 xvfb-run -a sh -c '" + viewerProgram() +
+                                      " --display --lcm-url memq:// & p=$!; sleep 1; kill -TERM $p; wait $p' 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rendered 0,"), std::string::npos) << r.output;
 }

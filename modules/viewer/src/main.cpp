@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   try {
     rgbd::LcmNode node(node_options);
     rgbd::viewer::ViewerNode viewer(node, options);
-    return node.run();
+    return viewer.run();
   } catch (const std::exception& e) {
     std::cerr << "rgbd-viewer: " << e.what() << "\n";
     return 1;

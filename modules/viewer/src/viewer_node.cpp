@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <spdlog/spdlog.h>
 #include <stdexcept>
 
 #include "rgbd/detection_list_t.hpp"
@@ -139,6 +140,24 @@ ViewerNode::~ViewerNode() {
   if (window_open_) cv::destroyWindow(kWindow);
 }
 
+void ViewerNode::pollWindow() {
+  if (!window_open_) return;
+  const int key = cv::waitKey(1);
+  if (key == 'q' || key == 27) LcmNode::requestStop();
+}
+
+int ViewerNode::run() {
+  while (node_.ok()) {
+    node_.spinOnce(window_open_ ? 30 : 100);
+    pollWindow();
+  }
+  node_.publishStatus();
+  const NodeCounters& c = node_.counters();
+  spdlog::info("rgbd-viewer: stopping; received {}, joined {}, rendered {}, dropped {}, rejected {}", c.received,
+               joined_, rendered_, c.dropped, c.rejected);
+  return 0;
+}
+
 std::string ViewerNode::pngPath(int64_t seq) const {
   char name[48];
   std::snprintf(name, sizeof(name), "frame_%06lld.png", static_cast<long long>(seq));
@@ -158,8 +177,7 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
                                             joined->detections ? &*joined->detections : nullptr, {}, options_.panel));
     if (options_.display) {
       cv::imshow(kWindow, panel);
-      const int key = cv::waitKey(1);
-      if (key == 'q' || key == 27) LcmNode::requestStop();
+      pollWindow();
     } else {
       const std::string path = pngPath(joined->frame.seq);
       if (!cv::imwrite(path, panel, {cv::IMWRITE_PNG_COMPRESSION, 1})) {  // fast; these are previews

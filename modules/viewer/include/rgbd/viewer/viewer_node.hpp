@@ -45,6 +45,14 @@ class ViewerNode {
   /// True once max_frames panels were rendered.
   bool done() const { return options_.max_frames > 0 && rendered_ >= options_.max_frames; }
 
+  /// Lets the window repaint and reads its keys (q or Esc stops the node) even
+  /// while no frames come; does nothing without --display.
+  void pollWindow();
+
+  /// Spins `node` until it is stopped (signal, q/Esc, --max-frames), then sends a
+  /// last heartbeat and logs the counts; returns the exit code.
+  int run();
+
   /// The PNG path of frame `seq` in the output folder.
   std::string pngPath(int64_t seq) const;
 

@@ -142,6 +142,19 @@ TEST(Detector, SegmentSmallerThanWindowGetsOneCentredWindow) {
       EXPECT_EQ(d.box.br(), cv::Point(640, 480));
     }
   }
+  // kSkip: a window that does not fit in the box is not scored; a box that fits it is
+  // (one that fits only off the 8-pixel grid gets the centred window, up to 4 px over).
+  rgbd::DetectorParams skip = params;
+  skip.small_segment = rgbd::SmallSegment::kSkip;
+  rgbd::HogDetector skipping(skip);
+  skipping.setPrototypes({proto});
+  seg.segments.push_back(segmentAt(4, {96, 96, 100, 130}));
+  const rgbd::DetectionList sl = skipping.detect(color, seg);
+  ASSERT_EQ(sl.detections.size(), 1u);
+  EXPECT_EQ(sl.detections[0].segment_id, 4);
+  EXPECT_TRUE((sl.detections[0].box & cv::Rect(96, 96, 100, 130)) == sl.detections[0].box);
+  EXPECT_EQ(skipping.stats().windows_not_fitting, 3);
+  seg.segments.pop_back();
   // Target scaling upsamples the small segment to the prototype instead.
   rgbd::DetectorParams ts = nativeSizeParams();
   ts.methods = {DetectionMethod::kTargetScaling};

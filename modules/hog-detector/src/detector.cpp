@@ -123,11 +123,14 @@ void HogDetector::setPrototypes(const std::vector<Prototype>& prototypes) {
 
 cv::Size HogDetector::windowSize(size_t p, size_t s) const { return prototypes_.at(p).scaled.at(s).size; }
 
-bool HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp,
-                        Detection& best) const {
+HogDetector::Slid HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp,
+                                     Detection& best) const {
   const int wc = sp.grid.cols() + 1, hc = sp.grid.rows() + 1;  // window in cells
   const int max_cx = grid.cellCols() - wc, max_cy = grid.cellRows() - hc;
-  if (grid.empty() || max_cx < 0 || max_cy < 0) return false;
+  if (grid.empty() || max_cx < 0 || max_cy < 0) return Slid::kTooLarge;
+  if (params_.small_segment == SmallSegment::kSkip &&
+      (region.width < wc * kCellSize || region.height < hc * kCellSize))
+    return Slid::kDoesNotFit;
   // Start cells of the windows inside the region; a region narrower than the
   // window gets one window centred on it.
   auto range = [](int start, int length, int window_cells, int max_start, int& lo, int& hi) {
@@ -152,7 +155,7 @@ bool HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect& region, cons
         best.box = cv::Rect(cx * kCellSize, cy * kCellSize, wc * kCellSize, hc * kCellSize);
       }
     }
-  return true;
+  return Slid::kScored;
 }
 
 void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype,
@@ -227,14 +230,17 @@ std::vector<Detection> HogDetector::hypotheses(DetectionMethod method, const cv:
           best.prototype_scale = 1.0f;
           best.box = crop;
         }
-      } else if (method == DetectionMethod::kSingleScale) {
-        if (slide(grid, box, pp.unit, best)) any = true;
-        else ++stats_.windows_too_large;
       } else {
-        for (const ScaledPrototype& sp : pp.scaled) {
-          if (!sp.usable) continue;
-          if (slide(grid, box, sp, best)) any = true;
-          else ++stats_.windows_too_large;
+        auto note = [&](Slid r) {
+          if (r == Slid::kScored) any = true;
+          else if (r == Slid::kTooLarge) ++stats_.windows_too_large;
+          else ++stats_.windows_not_fitting;
+        };
+        if (method == DetectionMethod::kSingleScale) {
+          note(slide(grid, box, pp.unit, best));
+        } else {
+          for (const ScaledPrototype& sp : pp.scaled)
+            if (sp.usable) note(slide(grid, box, sp, best));
         }
       }
       if (best.hog_score > before) best.prototype = static_cast<int>(p);

@@ -15,6 +15,12 @@ DetectorParams DetectorOptions::resolve() const {
     p.hog.weighting = hog::Weighting::kCellShared;
   else
     throw std::invalid_argument("--hog-weighting must be opencv or cell-shared, not '" + hog_weighting + "'");
+  if (small_segment == "centre")
+    p.small_segment = SmallSegment::kCentre;
+  else if (small_segment == "skip")
+    p.small_segment = SmallSegment::kSkip;
+  else
+    throw std::invalid_argument("--small-segment must be centre or skip, not '" + small_segment + "'");
   return p;
 }
 
@@ -53,6 +59,9 @@ void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
   app.add_option("--size-prior-sd", p.size_prior_sd_m, "Size prior: standard deviation, metres")
       ->capture_default_str();
   app.add_option("--min-segment-side", p.min_segment_side_px, "Segments with a thinner box (pixels) are skipped")
+      ->capture_default_str();
+  app.add_option("--small-segment", o.small_segment,
+                 "A segment box smaller than the window: centre (one window centred on it) or skip (not scored)")
       ->capture_default_str();
   app.add_option("--nms-iou", p.nms_iou, "Non-maximum suppression: overlap (IoU) above which the weaker goes")
       ->capture_default_str();

@@ -12,10 +12,15 @@
 // frame) and move in cell steps (8 px) on it; a segment's box is searched by
 // the windows that lie inside it.
 //
-// A segment box smaller than the window (in width or height): the window is
-// placed once in that dimension, centred on the box (snapped to the cell grid,
-// clamped to the frame), so it sees the segment and its surroundings; a window
-// larger than the frame is skipped (counted in DetectorStats::windows_too_large).
+// A segment box smaller than the window (in width or height), SmallSegment:
+//  - kCentre (default): the window is placed once in that dimension, centred on
+//    the box (snapped to the cell grid, clamped to the frame), so it sees the
+//    segment and its surroundings;
+//  - kSkip: that window size is not scored for the segment (counted in
+//    DetectorStats::windows_not_fitting); a segment no window fits gets no
+//    hypothesis from the method.
+// A window larger than the frame is skipped (DetectorStats::windows_too_large).
+// Target scaling always fits (it resizes the segment image).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +39,8 @@ DetectionMethod parseMethod(const std::string& name);
 /// All four, in the report's Table 1 order.
 std::vector<DetectionMethod> allMethods();
 
+enum class SmallSegment { kCentre, kSkip };
+
 struct DetectorParams {
   std::vector<DetectionMethod> methods = allMethods();  ///< the first one decides DetectionList::best
   hog::HogParams hog;
@@ -47,6 +54,7 @@ struct DetectorParams {
   double size_prior_mean_m = 0.15;  ///< metres
   double size_prior_sd_m = 0.10;    ///< metres
   int min_segment_side_px = 8;      ///< segments whose (clipped) box is thinner are skipped
+  SmallSegment small_segment = SmallSegment::kCentre;  ///< a segment box smaller than the window (see above)
   double nms_iou = 0.5;             ///< hypotheses of a method overlapping a better one by more are suppressed
   int max_detections_per_method = 50;  ///< after NMS, the best ones kept
 };
@@ -71,6 +79,7 @@ struct DetectorStats {
   int64_t segments_outside = 0;        ///< box empty after clipping to the image
   int64_t segments_too_small = 0;      ///< box thinner than min_segment_side_px
   int64_t windows_too_large = 0;       ///< a prototype scale larger than the frame
+  int64_t windows_not_fitting = 0;     ///< SmallSegment::kSkip: a window larger than the segment box
 };
 
 class HogDetector {
@@ -112,8 +121,9 @@ class HogDetector {
     ScaledPrototype unit;     // scale 1 (single-scale, target scaling)
   };
   ScaledPrototype prepare(const Prototype& p, double scale) const;
-  /// Best window of sp inside region (see the header comment); false when sp is larger than the frame.
-  bool slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best) const;
+  enum class Slid { kScored, kTooLarge, kDoesNotFit };
+  /// Best window of sp inside region (see the header comment) into best.
+  Slid slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best) const;
   void slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype,
                 std::vector<Detection>& out) const;
 

@@ -15,6 +15,7 @@ struct DetectorOptions {
   std::vector<std::string> prototypes;  ///< image paths
   std::vector<std::string> methods = {"image-only", "multi-scale", "single-scale", "target-scaling"};
   std::string hog_weighting = "opencv";  ///< opencv | cell-shared
+  std::string small_segment = "centre";  ///< centre | skip
   DetectorParams params;
   /// The parameters with methods and weighting parsed; throws std::invalid_argument.
   DetectorParams resolve() const;

@@ -31,3 +31,6 @@ if(RGBD_BUILD_BENCHMARKS)
   target_link_libraries(bench-capture-encoding PRIVATE rgbd_core benchmark::benchmark)
   target_compile_definitions(bench-capture-encoding PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()
+
+add_executable(rgbd-oni tools/rgbd_oni.cpp)
+target_link_libraries(rgbd-oni PRIVATE rgbd_capture)

@@ -170,10 +170,12 @@ struct OpenNI2Source::Impl {
   CameraModel camera;
   openni::VideoFrameRef last_depth, last_color;  // the pair being converted
   std::deque<openni::VideoFrameRef> depth_q, color_q;
+  static constexpr size_t kHeldBack = 8;
+  int64_t last_unsynced_warning = 0;
   int last_depth_index = 0, last_color_index = 0;
   int64_t seq = 0, skipped = 0;
   // Device timestamps (microseconds since the stream started) -> epoch time.
-  int64_t clock_offset = 0, wrap_offset = 0, last_ts = -1;
+  int64_t clock_offset = 0, wrap_offset = 0, last_ts = -1, last_utime = 0;
   int64_t period_us = 33333;
 
   ~Impl() { close(); }
@@ -357,13 +359,29 @@ struct OpenNI2Source::Impl {
       auto& q = ready == 0 ? depth_q : color_q;
       (ready == 0 ? last_depth_index : last_color_index) = f.getFrameIndex();
       q.push_back(f);
+      if (takePair()) break;
       // Drivers deliver a stream's frames up to a period apart from its partner's:
-      // a few held back are enough; more means the partner stream has stalled.
-      if (q.size() > 4) {
+      // a few held back are enough. More means the two streams' clocks have drifted
+      // apart (DummyDevice numbers each stream on its own, and a loaded machine
+      // delays one thread more than the other): pair the newest frames by arrival.
+      if (q.size() > kHeldBack && !depth_q.empty() && !color_q.empty()) {
+        skipped += static_cast<int64_t>(depth_q.size() + color_q.size()) - 2;
+        last_depth = depth_q.back();
+        last_color = color_q.back();
+        depth_q.clear();
+        color_q.clear();
+        const int64_t now = wallMicros();
+        if (now - last_unsynced_warning > 5000000) {
+          spdlog::warn("{}: depth and colour timestamps {} ms apart; pairing the newest frames by arrival", name(),
+                       (static_cast<int64_t>(last_depth.getTimestamp()) - static_cast<int64_t>(last_color.getTimestamp())) / 1000);
+          last_unsynced_warning = now;
+        }
+        break;
+      }
+      if (q.size() > kHeldBack) {  // the partner stream delivers nothing at all
         q.pop_front();
         ++skipped;
       }
-      if (takePair()) break;
     }
     convert(out);
     last_depth.release();
@@ -388,9 +406,20 @@ struct OpenNI2Source::Impl {
     int64_t ts = static_cast<int64_t>(c.getTimestamp());
     if (last_ts >= 0 && ts + wrap_offset < last_ts) wrap_offset = last_ts + period_us - ts;
     ts += wrap_offset;
-    if (last_ts < 0) clock_offset = wallMicros() - ts;
+    const int64_t now = wallMicros();
+    if (last_ts < 0) clock_offset = now - ts;
     last_ts = ts;
-    out.utime = clock_offset + ts;
+    int64_t utime = clock_offset + ts;
+    // A live device's clock drifts from ours (DummyDevice's by 1%): re-anchor when
+    // the estimate lies in the future or more than 10 ms behind the frame's arrival.
+    // Recordings keep their recorded spacing.
+    if (!file && (utime > now || now - utime > 10000)) {
+      clock_offset = now - ts;
+      utime = now;
+    }
+    if (utime <= last_utime) utime = last_utime + 1;
+    last_utime = utime;
+    out.utime = utime;
     out.seq = seq++;
     out.source = name();
   }

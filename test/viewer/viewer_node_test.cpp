@@ -9,6 +9,7 @@
 #include "rgbd/frame_t.hpp"
 #include "rgbd/segment_list_t.hpp"
 #include "rgbd/viewer/viewer_node.hpp"
+#include "rgbd/sequence_folder.hpp"
 #include "scene.hpp"
 #include "test_support.hpp"
 
@@ -135,4 +136,29 @@ TEST(ViewerNode, ProgramHelpAndDisplayWithoutX) {
   EXPECT_EQ(std::count(display.output.begin(), display.output.end(), '\n'), 1) << display.output;
   const auto bad = rgbd::test::runShell(bin + " --panels nosuch --lcm-url memq://");
   EXPECT_NE(bad.exit_code, 0);
+}
+
+TEST(ViewerNode, DrawsGroundTruthOfTheSequenceFolder) {
+  rgbd::test::TempDir dir;
+  const RgbdFrame f = makeFrame(3);  // utime 1000003 us
+  const cv::Rect truth_box(10, 170, 40, 40);
+  {
+    SequenceWriter writer((dir.path() / "seq").string(), f.camera);
+    writer.write(f, 1.000003, {{truth_box, "backpack"}});
+  }
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = (dir.path() / "out").string();
+  o.truth_folder = (dir.path() / "seq").string();
+  o.panels = {"overlay"};
+  o.panel.caption = false;
+  ViewerNode viewer(node, o);
+  publishAll(node, 3);
+  spin(node);
+  const cv::Mat png = cv::imread(viewer.pngPath(3));
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.at<cv::Vec3b>(172, truth_box.x), cv::Vec3b(0, 255, 0));  // dashed green, BGR
+  // No labels.csv is a clear error.
+  o.truth_folder = dir.str() + "/nosuch";
+  EXPECT_THROW(ViewerNode(node, o), std::runtime_error);
 }

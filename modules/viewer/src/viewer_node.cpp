@@ -1,5 +1,6 @@
 #include "rgbd/viewer/viewer_node.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -42,6 +43,8 @@ void addViewerOptions(CLI::App& app, ViewerNodeOptions& o) {
       ->check(CLI::IsMember({"overlay", "labels", "cloud"}))
       ->delimiter(',')
       ->capture_default_str();
+  app.add_option("--truth", o.truth_folder,
+                 "sequence folder whose labels.csv boxes are drawn dashed green (matched by capture time)");
   app.add_option("--caption", o.panel.caption, "caption strip on top (seq, segments, best detection)")
       ->capture_default_str();
   CloudViewOptions& v = o.panel.cloud_options;
@@ -97,6 +100,13 @@ ViewerNode::ViewerNode(LcmNode& node, ViewerNodeOptions options)
     else if (name == "cloud") p.cloud = true;
     else throw std::runtime_error("unknown panel '" + name + "' (overlay, labels, cloud)");
   }
+  if (!options_.truth_folder.empty()) {
+    const SequenceFolder folder = SequenceFolder::open(options_.truth_folder);  // throws with the reason
+    if (!folder.hasLabels()) throw std::runtime_error("--truth " + options_.truth_folder + " has no labels.csv");
+    for (size_t i = 0; i < folder.size(); ++i)
+      if (!folder.labels(i).empty())
+        truth_[static_cast<int64_t>(std::llround(folder.timestamp(i) * 1e6))] = folder.labels(i);
+  }
   if (options_.display) {
     cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE);  // throws cv::Exception when HighGUI has no backend
     window_open_ = true;
@@ -140,6 +150,18 @@ ViewerNode::~ViewerNode() {
   if (window_open_) cv::destroyWindow(kWindow);
 }
 
+const std::vector<BoxLabel>& ViewerNode::truthFor(int64_t utime) const {
+  static const std::vector<BoxLabel> kNone;
+  constexpr int64_t kTolerance = 20000;  // microseconds; TUM frames are 33 ms apart
+  auto it = truth_.lower_bound(utime - kTolerance);
+  if (it == truth_.end() || it->first > utime + kTolerance) return kNone;
+  const auto next = std::next(it);  // the nearer of two candidates
+  if (next != truth_.end() && next->first <= utime + kTolerance &&
+      std::llabs(next->first - utime) < std::llabs(it->first - utime))
+    return next->second;
+  return it->second;
+}
+
 void ViewerNode::pollWindow() {
   if (!window_open_) return;
   const int key = cv::waitKey(1);
@@ -174,7 +196,8 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
   // Called from LCM's C callback: nothing may escape from here.
   try {
     const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segmentation ? &*joined->segmentation : nullptr,
-                                            joined->detections ? &*joined->detections : nullptr, {}, options_.panel));
+                                            joined->detections ? &*joined->detections : nullptr,
+                                            truthFor(joined->frame.utime), options_.panel));
     if (options_.display) {
       cv::imshow(kWindow, panel);
       pollWindow();

@@ -4,7 +4,9 @@
 // in a HighGUI window). Kept out of main.cpp so tests drive it in-process over memq://.
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/viewer/frame_joiner.hpp"
@@ -23,6 +25,9 @@ struct ViewerNodeOptions {
   bool display = false;       ///< HighGUI window instead of PNG files
   int64_t max_frames = 0;     ///< stop after rendering this many (0 = never)
   std::vector<std::string> panels{"overlay", "labels", "cloud"};
+  /// A sequence folder with labels.csv: its boxes are drawn (dashed green) on the
+  /// frame whose utime is within 20 ms of a labelled timestamp ("" = none).
+  std::string truth_folder;
   PanelOptions panel;
 };
 
@@ -58,12 +63,14 @@ class ViewerNode {
 
  private:
   void handle(std::optional<JoinedFrame> joined);
+  const std::vector<BoxLabel>& truthFor(int64_t utime) const;
 
   LcmNode& node_;
   ViewerNodeOptions options_;
   FrameJoiner joiner_;
   int64_t joined_ = 0, rendered_ = 0, dropped_reported_ = 0;
   std::string last_written_;
+  std::map<int64_t, std::vector<BoxLabel>> truth_;  // by capture time, microseconds
   bool window_open_ = false;
 };
 

@@ -222,9 +222,17 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
     const float pd = static_cast<float>(params_.plane_distance);
     const double pixel_area = double(step) * step / (fc.camera.fx * fc.camera.fy);
     for (int k = 0; k < params_.max_planes; ++k) {
+      // ~2000 evenly spread points score the hypotheses: enough to find a
+      // plane of plane_min_area, and cheap (the full grid is only swept once).
       std::vector<int> sample;
-      for (int i = 0; i < n; i += 7)
+      for (int i = 0; i < n; ++i)
         if (usable[i] && std::isfinite(cloud.points[i].normal_x)) sample.push_back(i);
+      if (sample.size() > 2000) {
+        const size_t stride = sample.size() / 2000;
+        size_t m = 0;
+        for (size_t j = 0; j < sample.size(); j += stride) sample[m++] = sample[j];
+        sample.resize(m);
+      }
       if (sample.size() < 30) break;
       auto inlier = [&](const Plane& pl, const CloudPoint& p) {
         const float z2 = std::max(1.0f, p.z * p.z);

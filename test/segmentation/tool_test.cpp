@@ -1,0 +1,80 @@
+// rgbd-segment's inputs end to end: a sequence folder and an LCM log of
+// rgbd::frame_t give one 16-bit label PNG (and overlay) per frame, named after the frame.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "rgbd/frame_t.hpp"
+#include "rgbd/segmenter/segmentation_eval.hpp"
+#include "rgbd/sequence_folder.hpp"
+#include "synthetic_scene.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+cv::Mat boxTruth(const rgbd::synthetic::SyntheticScene& scene) {
+  cv::Mat gt = scene.truth.clone();
+  gt.setTo(20, scene.truth == 2);
+  gt.setTo(30, scene.truth == 3);
+  return gt;
+}
+
+void expectBoxesIn(const std::string& png, const rgbd::synthetic::SyntheticScene& scene) {
+  const cv::Mat labels = cv::imread(png, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(labels.empty()) << png;
+  EXPECT_EQ(labels.type(), CV_16UC1);
+  EXPECT_EQ(labels.size(), cv::Size(640, 480));
+  const rgbd::SegmentationScore s = rgbd::scoreSegmentation(labels, boxTruth(scene));
+  EXPECT_EQ(s.recalled, 2) << png;
+}
+
+}  // namespace
+
+TEST(RgbdSegment, SequenceFolderGivesOnePngPerFrameNamedByTimestamp) {
+  rgbd::test::TempDir dir;
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  {
+    rgbd::SequenceWriter writer(dir.str() + "/seq", scene.frame.camera);
+    writer.write(scene.frame, 100.5);
+    writer.write(scene.frame, 100.6);
+  }
+  const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --out " + dir.str() + "/out " + dir.str() +
+                                      "/seq 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"100.500000", "100.600000"}) {
+    expectBoxesIn(dir.str() + "/out/" + name + ".png", scene);
+    EXPECT_TRUE(std::filesystem::exists(dir.str() + "/out/" + name + "_overlay.png"));
+  }
+}
+
+TEST(RgbdSegment, LcmLogOfFramesGivesOnePngPerFrame) {
+  rgbd::test::TempDir dir;
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  const std::string log_path = dir.str() + "/frames.lcmlog";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    for (int i = 0; i < 2; ++i) {
+      rgbd::RgbdFrame f = scene.frame;
+      f.seq = i;
+      f.utime = 1000000 + i;
+      const rgbd::frame_t msg = rgbd::encodeFrame(f, rgbd::FrameEncoding{});
+      std::vector<uint8_t> buf(msg.getEncodedSize());
+      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      lcm::LogEvent ev;
+      ev.eventnum = i;
+      ev.timestamp = f.utime;
+      ev.channel = "RGBD_FRAME";
+      ev.datalen = static_cast<int32_t>(buf.size());
+      ev.data = buf.data();
+      ASSERT_EQ(log.writeEvent(&ev), 0);
+    }
+  }
+  const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --mode fast --out " + dir.str() + "/out " +
+                                      log_path + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expectBoxesIn(dir.str() + "/out/1000000.png", scene);
+  expectBoxesIn(dir.str() + "/out/1000001.png", scene);
+}

@@ -134,13 +134,18 @@ TEST(ImportExport, JpegRoundTripWithinTolerance) {
   RGBD_REQUIRE_SHARED_DATA(td, "tum/TUM_depth.png");
   const std::string uri = "pair:" + tc + "," + td;
   TempDir dir;
-  auto r = runShell(binDir() + "/rgbd-import -s " + q(uri) + " --depth-scale 5000 --color-encoding jpeg --jpeg-quality 90 -o " +
+  auto r = runShell(binDir() + "/rgbd-import -s " + q(uri) + " --depth-scale 5000 --color-encoding jpeg --jpeg-quality 90 --fx 500 --cy 250 -o " +
                     dir.str() + "/j.lcmlog");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(runShell(binDir() + "/rgbd-export -i " + dir.str() + "/j.lcmlog -o " + dir.str() + "/seq").exit_code, 0);
   const RgbdFrame truth = readAll(uri, 5000.0)[0];
   const RgbdFrame back = SequenceFolder::open(dir.str() + "/seq").load(0);
   EXPECT_EQ(cv::norm(back.depth, truth.depth, cv::NORM_INF), 0.0) << "depth stays lossless";
+  // Given intrinsics: fy follows fx, cx defaults to the grid centre.
+  EXPECT_DOUBLE_EQ(back.camera.fx, 500.0);
+  EXPECT_DOUBLE_EQ(back.camera.fy, 500.0);
+  EXPECT_DOUBLE_EQ(back.camera.cx, 319.5);
+  EXPECT_DOUBLE_EQ(back.camera.cy, 250.0);
   cv::Mat diff;
   cv::absdiff(back.color, truth.color, diff);
   const cv::Scalar mean = cv::mean(diff);

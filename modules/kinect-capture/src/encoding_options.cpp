@@ -14,12 +14,12 @@ void addSourceOptions(CLI::App& app, SourceOptions& o, const std::string& defaul
   app.add_flag("--loop", o.loop, "File sources: start over at the end");
   app.add_option("--realtime", o.realtime, ".oni: play at the recorded speed (false: every frame, as fast as read)")
       ->capture_default_str();
-  app.add_option("--fx", o.camera.fx, "Focal length u, pixels (given intrinsics override the source's)")
+  app.add_option("--fx", o.given.fx, "Focal length u, pixels; given intrinsics override the source's (0 = the source's own)")
       ->capture_default_str();
-  app.add_option("--fy", o.camera.fy, "Focal length v, pixels")->capture_default_str();
-  app.add_option("--cx", o.camera.cx, "Principal point u, pixels")->capture_default_str();
-  app.add_option("--cy", o.camera.cy, "Principal point v, pixels")->capture_default_str();
-  app.add_option("--width", o.camera.width, "Pixel grid the intrinsics are for (scaled to the sensor's)")
+  app.add_option("--fy", o.given.fy, "Focal length v, pixels (0 = fx)")->capture_default_str();
+  app.add_option("--cx", o.given.cx, "Principal point u, pixels (-1 = grid centre)")->capture_default_str();
+  app.add_option("--cy", o.given.cy, "Principal point v, pixels (-1 = grid centre)")->capture_default_str();
+  app.add_option("--width", o.camera.width, "Pixel grid the intrinsics are for (scaled to the sensor's grid)")
       ->capture_default_str();
   app.add_option("--height", o.camera.height, "Pixel grid height the intrinsics are for")->capture_default_str();
   app.add_option("--depth-scale", o.depth_units_per_metre,
@@ -34,10 +34,16 @@ void addSourceOptions(CLI::App& app, SourceOptions& o, const std::string& defaul
       ->check(CLI::Range(50, 600000));
 }
 
-void finishSourceOptions(const CLI::App& app, SourceOptions& o) {
-  o.camera_given = app.count("--fx") > 0 || app.count("--fy") > 0 || app.count("--cx") > 0 || app.count("--cy") > 0;
-  if (o.camera_given && app.count("--fy") == 0) o.camera.fy = o.camera.fx;
-  if (o.camera_given && !o.camera.problem().empty()) throw SourceError("intrinsics: " + o.camera.problem());
+void finishSourceOptions(const CLI::App&, SourceOptions& o) {
+  // Without given intrinsics, sources that carry none use fx=fy=525 at the grid's centre.
+  o.camera_given = o.given.fx > 0;
+  if (o.camera_given) {
+    o.camera.fx = o.given.fx;
+    o.camera.fy = o.given.fy > 0 ? o.given.fy : o.given.fx;
+  }
+  o.camera.cx = o.given.cx >= 0 ? o.given.cx : (o.camera.width - 1) / 2.0;
+  o.camera.cy = o.given.cy >= 0 ? o.given.cy : (o.camera.height - 1) / 2.0;
+  if (!o.camera.problem().empty()) throw SourceError("intrinsics: " + o.camera.problem());
 }
 
 void addEncodingOptions(CLI::App& app, FrameEncoding& e) {

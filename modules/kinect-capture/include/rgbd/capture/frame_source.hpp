@@ -31,6 +31,11 @@ struct SourceOptions {
   double depth_units_per_metre = 1000.0;  ///< image pairs: depth PNG/TIFF value per metre (TUM: 5000)
   double rate_hz = 30.0;      ///< sources without timestamps: frame spacing of their capture times
   int timeout_ms = 2000;      ///< live sources: no frame for this long = device lost
+  /// Command-line intrinsics (addSourceOptions): fx <= 0 = not given; fy <= 0 = fx;
+  /// cx, cy < 0 = the centre of the grid. finishSourceOptions() turns them into `camera`.
+  struct GivenIntrinsics {
+    double fx = 0, fy = 0, cx = -1, cy = -1;
+  } given;
 };
 
 /// One stream of frames. Frames come with colour (RGB), depth (mm), intrinsics,

@@ -101,9 +101,9 @@ BENCHMARK(BM_Hog_Cv_Dense64x128)->Unit(benchmark::kMillisecond);
 
 // --- The detector -------------------------------------------------------------
 
-rgbd::Segmentation segments(int n) {
+rgbd::Segmentation segments(int n, int min_side = 30, int max_side = 200) {
   std::mt19937 rng(42);
-  std::uniform_int_distribution<int> side(30, 200), px(0, 639), py(0, 479);
+  std::uniform_int_distribution<int> side(min_side, max_side), px(0, 639), py(0, 479);
   std::uniform_real_distribution<float> radius(0.05f, 0.5f);
   rgbd::Segmentation s;
   for (int i = 0; i < n; ++i) {
@@ -117,12 +117,13 @@ rgbd::Segmentation segments(int n) {
   return s;
 }
 
-void runDetector(benchmark::State& state, std::vector<rgbd::DetectionMethod> methods, int n_segments) {
+void runDetector(benchmark::State& state, std::vector<rgbd::DetectionMethod> methods, int n_segments,
+                 int min_side = 30, int max_side = 200) {
   rgbd::DetectorParams params;
   params.methods = std::move(methods);
   rgbd::HogDetector detector(params);
   detector.setPrototypes({prototype()});
-  const rgbd::Segmentation seg = segments(n_segments);
+  const rgbd::Segmentation seg = segments(n_segments, min_side, max_side);
   for (auto _ : state) benchmark::DoNotOptimize(detector.detect(frame(), seg));
   state.counters["segments"] = n_segments;
 }
@@ -133,6 +134,13 @@ void BM_Detector_MultiScale(benchmark::State& state) {
 }
 BENCHMARK(BM_Detector_MultiScale)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Repetitions(5)
     ->DisplayAggregatesOnly(true);
+
+// Worst case: segments as large as the windows or larger (150-400 px), so windows really slide.
+void BM_Detector_MultiScale_LargeSegments(benchmark::State& state) {
+  runDetector(state, {rgbd::DetectionMethod::kMultiScale}, static_cast<int>(state.range(0)), 150, 400);
+}
+BENCHMARK(BM_Detector_MultiScale_LargeSegments)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)->DisplayAggregatesOnly(true);
 
 void BM_Detector_SingleScale(benchmark::State& state) {
   runDetector(state, {rgbd::DetectionMethod::kSingleScale}, static_cast<int>(state.range(0)));

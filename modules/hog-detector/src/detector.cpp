@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -123,8 +124,17 @@ void HogDetector::setPrototypes(const std::vector<Prototype>& prototypes) {
 
 cv::Size HogDetector::windowSize(size_t p, size_t s) const { return prototypes_.at(p).scaled.at(s).size; }
 
+float HogDetector::windowScore(const hog::BlockGrid& grid, const ScaledPrototype& sp, int cx, int cy) {
+  const int cols = grid.cellCols() - (sp.grid.cols() + 1) + 1, rows = grid.cellRows() - (sp.grid.rows() + 1) + 1;
+  std::vector<float>& map = score_cache_[&sp];
+  if (map.empty()) map.assign(static_cast<size_t>(cols) * rows, std::numeric_limits<float>::quiet_NaN());
+  float& s = map[static_cast<size_t>(cy) * cols + cx];
+  if (std::isnan(s)) s = hog::windowIntersection(grid, cx, cy, sp.grid, sp.sum);
+  return s;
+}
+
 HogDetector::Slid HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp,
-                                     Detection& best) const {
+                                     Detection& best) {
   const int wc = sp.grid.cols() + 1, hc = sp.grid.rows() + 1;  // window in cells
   const int max_cx = grid.cellCols() - wc, max_cy = grid.cellRows() - hc;
   if (grid.empty() || max_cx < 0 || max_cy < 0) return Slid::kTooLarge;
@@ -148,7 +158,7 @@ HogDetector::Slid HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect&
   range(region.y, region.height, hc, max_cy, y0, y1);
   for (int cy = y0; cy <= y1; ++cy)
     for (int cx = x0; cx <= x1; ++cx) {
-      const float s = hog::windowIntersection(grid, cx, cy, sp.grid, sp.sum);
+      const float s = windowScore(grid, sp, cx, cy);
       if (s > best.hog_score) {
         best.hog_score = s;
         best.prototype_scale = static_cast<float>(sp.scale);
@@ -159,14 +169,14 @@ HogDetector::Slid HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect&
 }
 
 void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype,
-                           std::vector<Detection>& out) const {
+                           std::vector<Detection>& out) {
   const int wc = sp.grid.cols() + 1, hc = sp.grid.rows() + 1;
   const int max_cx = grid.cellCols() - wc, max_cy = grid.cellRows() - hc;
   for (int cy = 0; cy <= max_cy; ++cy)
     for (int cx = 0; cx <= max_cx; ++cx) {
       Detection d;
       d.method = DetectionMethod::kImageOnly;
-      d.hog_score = hog::windowIntersection(grid, cx, cy, sp.grid, sp.sum);
+      d.hog_score = windowScore(grid, sp, cx, cy);
       d.score = d.hog_score;
       d.size_weight = 1.0f;
       d.prototype = prototype;
@@ -178,6 +188,14 @@ void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp
 
 std::vector<Detection> HogDetector::hypotheses(DetectionMethod method, const cv::Mat& color,
                                                const hog::BlockGrid& grid, const Segmentation& segmentation) {
+  score_cache_.clear();  // another frame's grid, maybe
+  std::vector<Detection> out = hypothesesImpl(method, color, grid, segmentation);
+  score_cache_.clear();
+  return out;
+}
+
+std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const cv::Mat& color,
+                                                   const hog::BlockGrid& grid, const Segmentation& segmentation) {
   std::vector<Detection> out;
   if (method == DetectionMethod::kImageOnly) {
     for (size_t p = 0; p < prototypes_.size(); ++p)
@@ -268,11 +286,13 @@ DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segm
                                    [](DetectionMethod m) { return m != DetectionMethod::kTargetScaling; });
   // One block grid of the whole frame serves every sliding window of every method.
   const hog::BlockGrid grid = sliding ? extractor_.compute(color) : hog::BlockGrid();
+  score_cache_.clear();
   for (DetectionMethod m : params_.methods) {
-    std::vector<Detection> kept =
-        nonMaximumSuppression(hypotheses(m, color, grid, segmentation), params_.nms_iou, params_.max_detections_per_method);
+    std::vector<Detection> kept = nonMaximumSuppression(hypothesesImpl(m, color, grid, segmentation), params_.nms_iou,
+                                                        params_.max_detections_per_method);
     list.detections.insert(list.detections.end(), kept.begin(), kept.end());
   }
+  score_cache_.clear();
   list.best = bestOf(list, params_.methods.front());
   return list;
 }

@@ -22,6 +22,7 @@
 // A window larger than the frame is skipped (DetectorStats::windows_too_large).
 // Target scaling always fits (it resizes the segment image).
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -121,17 +122,22 @@ class HogDetector {
     ScaledPrototype unit;     // scale 1 (single-scale, target scaling)
   };
   ScaledPrototype prepare(const Prototype& p, double scale) const;
+  /// Intersection of sp's window at cell (cx, cy) of the frame grid, computed once per
+  /// frame: overlapping segments and the schemes of one frame share the scores.
+  float windowScore(const hog::BlockGrid& grid, const ScaledPrototype& sp, int cx, int cy);
+  std::vector<Detection> hypothesesImpl(DetectionMethod method, const cv::Mat& color, const hog::BlockGrid& grid,
+                                        const Segmentation& segmentation);
   enum class Slid { kScored, kTooLarge, kDoesNotFit };
   /// Best window of sp inside region (see the header comment) into best.
-  Slid slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best) const;
-  void slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype,
-                std::vector<Detection>& out) const;
+  Slid slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best);
+  void slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp, int prototype, std::vector<Detection>& out);
 
   DetectorParams params_;
   hog::HogExtractor extractor_;
   std::vector<double> scales_;
   std::vector<PreparedPrototype> prototypes_;
   DetectorStats stats_;
+  std::map<const ScaledPrototype*, std::vector<float>> score_cache_;  // per frame; NaN = not yet computed
 };
 
 }  // namespace rgbd

@@ -17,6 +17,7 @@ merge: true
 merge_min_edges: 6          # grid edges of continuous shared boundary needed
 merge_min_continuity: 0.5   # fraction of the shared boundary that is continuous
 merge_max_concave: 0.3      # largest fraction of concave edges (a concave crease separates objects)
+merge_distance_factor: 1.0  # boundary edges this many distance thresholds apart count as continuous
 concavity_tolerance: 0.05   # (n_p-n_q).(p-q)/|p-q| below minus this is concave
 # paper mode
 splat_size: 0.01            # metres covered by one cloud point in the label image (the voxel leaf)

@@ -124,6 +124,7 @@ std::string SegmenterParams::problem() const {
   if (merge_min_edges < 1) return "merge_min_edges must be >= 1, got " + std::to_string(merge_min_edges);
   if (!(merge_min_continuity >= 0 && merge_min_continuity <= 1)) return "merge_min_continuity must be in [0, 1]";
   if (!(merge_max_concave >= 0 && merge_max_concave <= 1)) return "merge_max_concave must be in [0, 1]";
+  if (!(merge_distance_factor >= 1 && merge_distance_factor <= 10)) return "merge_distance_factor must be in [1, 10]";
   if (!(concavity_tolerance >= 0 && concavity_tolerance <= 2)) return "concavity_tolerance must be in [0, 2]";
   if (!pos(splat_size) || splat_size > 1) return "splat_size must be in (0, 1] metres, got " + std::to_string(splat_size);
   return "";
@@ -163,6 +164,9 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
                  "fast: fraction of the shared boundary that must be continuous")->capture_default_str();
   app.add_option(name("merge-max-concave"), p.merge_max_concave,
                  "fast: largest fraction of concave edges on a merged boundary")->capture_default_str();
+  app.add_option(name("merge-distance-factor"), p.merge_distance_factor,
+                 "fast: boundary edges up to this many distance thresholds apart count as continuous")
+      ->capture_default_str();
   app.add_option(name("concavity-tolerance"), p.concavity_tolerance,
                  "fast: (n_p-n_q).(p-q)/|p-q| below minus this is concave")->capture_default_str();
   app.add_option(name("splat-size"), p.splat_size, "paper: metres covered by one point in the label image")
@@ -342,6 +346,13 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
     };
     std::unordered_map<uint64_t, Boundary> boundaries;
     const float tol = static_cast<float>(params_.concavity_tolerance);
+    const float merge_factor = static_cast<float>(params_.merge_distance_factor);
+    // Across a convex crease seen at step 2 the neighbours can be a few
+    // thresholds apart; the boundary test may allow merge_distance_factor x.
+    auto continuousWithin = [&](const CloudPoint& p, const CloudPoint& q, float factor) {
+      const float t = factor * dist * std::max(1.0f, p.z * p.z);
+      return (p.getVector3fMap() - q.getVector3fMap()).squaredNorm() < t * t;
+    };
     for (int r = 0; r < h; ++r) {
       for (int c = 0; c < w; ++c) {
         const int i = r * w + c;
@@ -355,7 +366,7 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
           ++b.total;
           const CloudPoint& p = cloud.points[i];
           const CloudPoint& q = cloud.points[j];
-          if (!continuous(p, q)) continue;
+          if (!continuous(p, q) && !(merge_factor > 1 && continuousWithin(p, q, merge_factor))) continue;
           ++b.continuous;
           const Eigen::Vector3f d = p.getVector3fMap() - q.getVector3fMap();
           const float len = d.norm();

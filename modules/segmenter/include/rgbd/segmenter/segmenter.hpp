@@ -41,6 +41,7 @@ struct SegmenterParams {
   int merge_min_edges = 6;             ///< grid edges of continuous boundary needed to merge two components
   double merge_min_continuity = 0.5;   ///< fraction of the shared boundary that is spatially continuous
   double merge_max_concave = 0.3;      ///< largest fraction of concave continuous edges (concave = separate objects)
+  double merge_distance_factor = 1.0;  ///< boundary edges this many distance thresholds apart count as continuous
   double concavity_tolerance = 0.05;   ///< (n_p - n_q).(p - q)/|p - q| below -this is a concave edge
   // paper mode
   double splat_size = 0.01;            ///< metres: footprint of one cloud point in the label image (the voxel leaf)

@@ -190,6 +190,9 @@ SegmenterParams loadSegmenterParams(const std::string& yaml_file) {
 
 Segmenter::Segmenter(const SegmenterParams& params) : params_(params) {
   if (const std::string why = params_.problem(); !why.empty()) throw std::invalid_argument("segmenter: " + why);
+  // OpenCV builds its 8-bit Lab tables on first use (~0.2 s): pay it here, not on the first frame.
+  cv::Mat rgb(1, 1, CV_8UC3, cv::Scalar(1, 2, 3)), lab;
+  cv::cvtColor(rgb, lab, cv::COLOR_RGB2Lab);
 }
 
 Segmentation Segmenter::compute(const FilteredCloud& cloud) {

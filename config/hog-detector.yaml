@@ -1,7 +1,7 @@
 # hog-detector: the report's defaults (ARL-TN-0474 sections 3.3-3.4). Flags override.
-# prototype: give one or more with --prototype PATH (no default until the
-# project's generated scenes provide one).
-methods: [image-only, multi-scale, single-scale, target-scaling]
+# prototype: one or more with --prototype PATH; without, the bag the build
+# renders from the generated scenes (build/share/rgbd/prototype_backpack.png).
+methods: [multi-scale, single-scale, target-scaling, image-only]   # the first decides the best detection
 hog-weighting: opencv
 prototype-max-side: 300   # the report's prototype was 300x300 pixels
 min-scale: 0.4

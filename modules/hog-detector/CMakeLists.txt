@@ -8,6 +8,10 @@ add_library(rgbd_hog_detector
 target_include_directories(rgbd_hog_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_hog_detector PUBLIC rgbd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
+# The default prototype is rendered by the synth module's build (rgbd-synth --prototype-out).
+target_compile_definitions(rgbd_hog_detector PRIVATE
+  RGBD_DEFAULT_PROTOTYPE="${CMAKE_BINARY_DIR}/share/rgbd/prototype_backpack.png")
+
 add_executable(hog-detector src/main.cpp)
 target_link_libraries(hog-detector PRIVATE rgbd_hog_detector rgbd_node)
 

@@ -10,11 +10,12 @@ add_library(rgbd_capture
   src/file_sources.cpp
   src/openni2_source.cpp
   src/freenect_source.cpp
-  src/encoding_options.cpp)
+  src/encoding_options.cpp
+  src/synthetic_source.cpp)
 target_include_directories(rgbd_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rgbd_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(rgbd_capture PUBLIC rgbd_core
-  PRIVATE ${PCL_LIBRARIES} PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
+  PRIVATE rgbd_synth ${PCL_LIBRARIES} PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
 
 add_executable(kinect-capture src/main.cpp)
 target_link_libraries(kinect-capture PRIVATE rgbd_capture rgbd_node)

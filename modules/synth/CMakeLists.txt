@@ -32,3 +32,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     target_compile_options(rgbd_synth PRIVATE -march=x86-64-v2)
   endif()
 endif()
+
+# The project's default detector prototype: a bag of its own generated scenes
+# (the repository ships no photos). hog-detector falls back to it.
+set(default_prototype ${CMAKE_BINARY_DIR}/share/rgbd/prototype_backpack.png)
+add_custom_command(OUTPUT ${default_prototype}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/rgbd
+  COMMAND rgbd-synth --prototype-out ${default_prototype}
+  DEPENDS rgbd-synth
+  COMMENT "Rendering the default prototype ${default_prototype}")
+add_custom_target(default-prototype ALL DEPENDS ${default_prototype})

@@ -1,5 +1,8 @@
 #include "rgbd/hog_detector/options.hpp"
 
+#include <cstdlib>
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 #include <stdexcept>
 
@@ -24,17 +27,31 @@ DetectorParams DetectorOptions::resolve() const {
   return p;
 }
 
+std::string defaultPrototypePath() {
+  if (const char* env = std::getenv("RGBD_DEFAULT_PROTOTYPE"); env && *env) return env;
+  return RGBD_DEFAULT_PROTOTYPE;
+}
+
 std::vector<Prototype> DetectorOptions::loadPrototypes() const {
-  if (prototypes.empty())
-    throw std::runtime_error("no prototype image: pass --prototype PATH (e.g. a photo of the object; repeatable)");
+  std::vector<std::string> paths = prototypes;
+  if (paths.empty()) {
+    // The project ships no photos: its default prototype is a bag of its own generated
+    // scenes, which the build renders (rgbd-synth --prototype-out).
+    const std::string fallback = defaultPrototypePath();
+    if (!std::filesystem::exists(fallback))
+      throw std::runtime_error("no prototype image: pass --prototype PATH (a photo of the object; repeatable), or "
+                               "build the default one (" + fallback + ", made by rgbd-synth --prototype-out)");
+    paths.push_back(fallback);
+  }
   std::vector<Prototype> out;
-  for (const std::string& path : prototypes) out.push_back(loadPrototype(path));
+  for (const std::string& path : paths) out.push_back(loadPrototype(path));
   return out;
 }
 
 void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
   app.add_option("--prototype", o.prototypes,
-                 "Prototype image of the object (repeatable; PNG alpha = mask); required")
+                 "Prototype image of the object (repeatable; PNG alpha = mask); default: the bag the build renders "
+                 "from the generated scenes (build/share/rgbd/prototype_backpack.png)")
       ->type_name("PATH");
   app.add_option("--methods", o.methods,
                  "Window schemes to run: image-only, multi-scale, single-scale, target-scaling (the first one "

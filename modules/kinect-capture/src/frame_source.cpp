@@ -37,6 +37,7 @@ std::vector<FileListSource::Item> pairItems(const std::string& rest, const std::
 
 std::map<std::string, SourceFactory>& registry() {
   static std::map<std::string, SourceFactory> r = {
+      {"synthetic", makeSyntheticSource},
       {"openni2", [](const std::string& rest, const SourceOptions& o) -> std::unique_ptr<FrameSource> {
          return std::make_unique<OpenNI2Source>(rest, o);
        }},

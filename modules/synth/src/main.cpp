@@ -45,12 +45,52 @@ int main(int argc, char** argv) {
   app.add_flag("--no-noise", no_noise, "write the ideal images (no Kinect noise, blur or misregistration)");
   app.add_option("--lcm-log", lcm_log, "also write every frame as rgbd.frame_t to this LCM log file");
   app.add_option("--channel", channel, "channel of the frames in --lcm-log");
+  std::string prototype_out;
+  app.add_option("--prototype-out", prototype_out,
+                 "write a prototype image for hog-detector (PNG, alpha = the bag's mask): the first bag of frame 0 "
+                 "of --preset (default seg09-floor) rendered without noise");
   rgbd::enableYamlConfig(app, "synth");
   if (const int rc = rgbd::parseCommandLine(app, argc, argv); rc >= 0) return rc;
 
   if (list) {
     for (const auto& n : rgbd::synth::presetNames()) std::cout << n << "  " << rgbd::synth::preset(n).description << "\n";
     return 0;
+  }
+  if (!prototype_out.empty()) {
+    try {
+      rgbd::synth::SequenceSpec spec = rgbd::synth::preset(preset_name.empty() ? "seg09-floor" : preset_name);
+      spec.noise.enabled = false;
+      // Closer than the sequence's camera (40% of its distance to the look-at point), so the
+      // prototype has the report's scale of a few hundred pixels; steady, no tremor.
+      auto& cam = spec.camera;
+      cam.start = cam.look_start + 0.4f * (cam.start - cam.look_start);
+      cam.end = cam.start;
+      cam.look_end = cam.look_start;
+      cam.jitter_m = 0;
+      cam.jitter_deg = 0;
+      const rgbd::synth::SynthFrame f = rgbd::synth::SequenceGenerator(spec, seed).render(0);
+      if (f.labels.empty()) {
+        std::cerr << "rgbd-synth: frame 0 of " << spec.name << " shows no bag to make a prototype of\n";
+        return 1;
+      }
+      const cv::Rect box = f.labels.front().box;
+      cv::Mat bgr, bgra;
+      cv::cvtColor(f.frame.color(box), bgr, cv::COLOR_RGB2BGR);
+      cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+      std::vector<cv::Mat> channels;
+      cv::split(bgra, channels);
+      channels[3] = (f.bag_ids(box) == 1);
+      cv::merge(channels, bgra);
+      if (!cv::imwrite(prototype_out, bgra)) {
+        std::cerr << "rgbd-synth: cannot write " << prototype_out << "\n";
+        return 1;
+      }
+      std::cout << "prototype " << box.width << "x" << box.height << " from " << spec.name << " -> " << prototype_out << "\n";
+      if (preset_name.empty() && !suite) return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "rgbd-synth: " << e.what() << "\n";
+      return 1;
+    }
   }
   if (preset_name.empty() && !suite) {
     std::cerr << "rgbd-synth: give --preset NAME or --suite (see --list)\n";

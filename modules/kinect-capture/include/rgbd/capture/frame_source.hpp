@@ -65,8 +65,12 @@ class FrameSource {
 ///   pair:COLOR,DEPTH[;COLOR,DEPTH...]  colour + 16-bit depth images (depth_units_per_metre)
 ///   pairs:DIR                 every *_rgb.* / *_depth.* pair of a folder (PCL grabber TIFFs)
 ///   nyu:COLOR.ppm,DEPTH.pgm   the NYU Depth v2 raw frame (disparity converted to mm)
+///   synthetic:NAME|suite[?seed=S&frames=N]  the project's generated scenes (rgbd-synth presets)
 /// Other schemes can be added with registerSourceScheme().
 std::unique_ptr<FrameSource> openSource(const SourceOptions& options);
+
+/// The generated scenes of modules/synth (see the URI list above).
+std::unique_ptr<FrameSource> makeSyntheticSource(const std::string& rest, const SourceOptions& options);
 
 using SourceFactory = std::function<std::unique_ptr<FrameSource>(const std::string& rest, const SourceOptions&)>;
 /// Adds a scheme ("synthetic" -> factory("..." after the colon, options)).

@@ -1,0 +1,22 @@
+# The main job (scripts/run-pipeline.sh -> rgbd-launch): the whole pipeline
+# as separate processes. Consumers start first, capture last, so nothing
+# misses the first frames. {log_dir} is the run's output folder.
+private_network: auto   # auto: a private network namespace unless an LCM URL is configured
+log_dir: out/pipeline
+restart_delay_s: 0.5
+stop_timeout_s: 3.0
+modules:
+  - name: lcm-logger
+    command: [lcm-logger, --quiet, "{log_dir}/pipeline.lcmlog"]
+  - name: rgbd-viewer
+    command: [rgbd-viewer, --out, "{log_dir}/viewer", --every, "15"]
+  - name: hog-detector
+    command: [hog-detector]            # --prototype PHOTO for a real object; default: the generated bag
+  - name: segmenter
+    command: [segmenter]               # --mode paper for the report's kd-tree + union-find
+  - name: cloud-filter
+    command: [cloud-filter]            # --mode paper for the report's VoxelGrid + MLS
+  - name: kinect-capture
+    # The generated 13-sequence suite, looped, at the sensor's 30 Hz. For a sensor:
+    # [kinect-capture, --source, "openni2:"] or "freenect:0"; a recording: --source rec.oni
+    command: [kinect-capture, --source, "synthetic:suite", --loop, --max-rate, "30", --stamp, now]

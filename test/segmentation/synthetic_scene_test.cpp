@@ -76,10 +76,16 @@ void expectTwoBoxes(const rgbd::synthetic::SyntheticScene& scene, const rgbd::Se
     EXPECT_LT(it->radius, 0.3f);
     EXPECT_GE(it->extent[0], it->extent[1]);
     EXPECT_GE(it->extent[1], it->extent[2]);
-    if (expect_support) EXPECT_NEAR(it->support_height, 0.40f - t.centroid.y(), 0.01f);  // table at y = 0.4 m
+    if (expect_support) {
+      EXPECT_NEAR(it->support_height, 0.40f - t.centroid.y(), 0.01f);  // table at y = 0.4 m
+    }
     // Box 0 is red, box 1 blue: a* of red is strongly positive, b* of blue strongly negative.
-    if (k == 0) EXPECT_GT(it->mean_lab[1], 40.0f);
-    if (k == 1) EXPECT_LT(it->mean_lab[2], -40.0f);
+    if (k == 0) {
+      EXPECT_GT(it->mean_lab[1], 40.0f);
+    }
+    if (k == 1) {
+      EXPECT_LT(it->mean_lab[2], -40.0f);
+    }
   }
 }
 

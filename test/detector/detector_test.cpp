@@ -98,7 +98,7 @@ TEST(Detector, PastedPrototypeIsFoundByEveryScheme) {
       EXPECT_FLOAT_EQ(d.score, d.hog_score * d.size_weight);
     }
     // The first method decides `best`.
-    EXPECT_EQ(list.best, rgbd::bestOf(list, DetectionMethod::kImageOnly));
+    EXPECT_EQ(list.best, rgbd::bestOf(list, DetectionMethod::kMultiScale));
   }
 }
 
@@ -320,17 +320,24 @@ TEST(Prototypes, BadPrototypesGiveClearErrors) {
   ASSERT_FALSE(masked.mask.empty());
   EXPECT_EQ(cv::countNonZero(masked.mask), 32 * 48);
 
+  // No --prototype: the default one the build renders, and a clear error when it is absent.
   rgbd::DetectorOptions none;
+  setenv("RGBD_DEFAULT_PROTOTYPE", (tmp.str() + "/masked.png").c_str(), 1);
+  EXPECT_EQ(none.loadPrototypes().size(), 1u);
+  setenv("RGBD_DEFAULT_PROTOTYPE", (tmp.str() + "/absent.png").c_str(), 1);
   try {
     none.loadPrototypes();
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("--prototype"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("absent.png"), std::string::npos);
   }
+  unsetenv("RGBD_DEFAULT_PROTOTYPE");
 }
 
 TEST(Prototypes, NodeRefusesToStartWithoutAPrototype) {
-  const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/hog-detector --lcm-url memq:// 2>&1");
+  const auto r = rgbd::test::runShell("RGBD_DEFAULT_PROTOTYPE=/nonexistent.png " + rgbd::test::binDir() +
+                                      "/hog-detector --lcm-url memq:// 2>&1");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--prototype"), std::string::npos) << r.output;
   const auto bad = rgbd::test::runShell(rgbd::test::binDir() +

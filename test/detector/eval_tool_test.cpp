@@ -42,7 +42,8 @@ TEST(RgbdEval, WritesTable1ForAGeneratedSequence) {
 TEST(RgbdEval, BadInputGivesOneLineErrors) {
   if (!fs::exists(program("rgbd-eval"))) GTEST_SKIP() << "rgbd-eval not built (needs the segmenter module)";
   rgbd::test::TempDir dir;
-  const auto no_proto = rgbd::test::runShell(program("rgbd-eval") + " --out " + dir.str() + " " + dir.str() + " 2>&1");
+  const auto no_proto = rgbd::test::runShell("RGBD_DEFAULT_PROTOTYPE=/nonexistent.png " + program("rgbd-eval") +
+                                             " --out " + dir.str() + " " + dir.str() + " 2>&1");
   EXPECT_NE(no_proto.exit_code, 0);
   EXPECT_NE(no_proto.output.find("--prototype"), std::string::npos) << no_proto.output;
   const auto not_a_seq = rgbd::test::runShell(program("rgbd-eval") + " --prototype " + dir.str() + "/none.png --out " +

@@ -43,7 +43,9 @@ std::vector<DetectionMethod> allMethods();
 enum class SmallSegment { kCentre, kSkip };
 
 struct DetectorParams {
-  std::vector<DetectionMethod> methods = allMethods();  ///< the first one decides DetectionList::best
+  /// The first one decides DetectionList::best: the report's main method, multi-scale over segments.
+  std::vector<DetectionMethod> methods = {DetectionMethod::kMultiScale, DetectionMethod::kSingleScale,
+                                          DetectionMethod::kTargetScaling, DetectionMethod::kImageOnly};
   hog::HogParams hog;
   /// Prototypes are resized so that their longer side is this many pixels (0 = as given);
   /// the report's prototype was 300x300.

@@ -13,7 +13,7 @@ namespace rgbd {
 
 struct DetectorOptions {
   std::vector<std::string> prototypes;  ///< image paths
-  std::vector<std::string> methods = {"image-only", "multi-scale", "single-scale", "target-scaling"};
+  std::vector<std::string> methods = {"multi-scale", "single-scale", "target-scaling", "image-only"};
   std::string hog_weighting = "opencv";  ///< opencv | cell-shared
   std::string small_segment = "centre";  ///< centre | skip
   DetectorParams params;

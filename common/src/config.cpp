@@ -111,6 +111,17 @@ void enableYamlConfig(CLI::App& app, const std::string& module) {
       "Print the effective configuration as YAML and exit");
 }
 
+void loadYamlOptions(CLI::App& app, const std::string& yaml_file) {
+  app.config_formatter(std::make_shared<YamlConfig>());
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.set_config("--config", yaml_file, "", true);
+  try {
+    app.parse(std::vector<std::string>{});
+  } catch (const CLI::ParseError& e) {
+    throw std::runtime_error(yaml_file + ": " + e.what());
+  }
+}
+
 int parseCommandLine(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

@@ -6,6 +6,16 @@
 
 namespace rgbd {
 
+std::string methodName(DetectionMethod method) {
+  switch (method) {
+    case DetectionMethod::kImageOnly: return "image-only";
+    case DetectionMethod::kMultiScale: return "multi-scale";
+    case DetectionMethod::kSingleScale: return "single-scale";
+    case DetectionMethod::kTargetScaling: return "target-scaling";
+  }
+  return "method-" + std::to_string(static_cast<int>(method));
+}
+
 segment_list_t toMessage(const Segmentation& s, int label_zlib_level) {
   segment_list_t msg;
   msg.utime = s.utime;

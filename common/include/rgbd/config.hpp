@@ -23,6 +23,10 @@ std::string configDir();
 /// `--print-config` to `app`, reading YAML through YamlConfig.
 void enableYamlConfig(CLI::App& app, const std::string& module);
 
+/// Sets the options of `app` from a YAML file alone (no command line), as a library
+/// loads its parameters; throws std::runtime_error "FILE: reason" on an unknown key or bad value.
+void loadYamlOptions(CLI::App& app, const std::string& yaml_file);
+
 /// Parses argv; on --help or an error prints the message and returns the exit
 /// code to use (>= 0); returns -1 when the program should go on.
 int parseCommandLine(CLI::App& app, int argc, char** argv);

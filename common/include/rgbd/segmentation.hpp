@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 namespace rgbd {
@@ -40,6 +41,10 @@ struct Segmentation {
 
 /// Detection methods; the values are detection_t::METHOD_*.
 enum class DetectionMethod : int8_t { kImageOnly = 0, kMultiScale = 1, kSingleScale = 2, kTargetScaling = 3 };
+
+/// "image-only", "multi-scale", "single-scale", "target-scaling": the names of Table 1
+/// and of every --methods option; "method-N" for a value this build does not know.
+std::string methodName(DetectionMethod method);
 
 /// One scored hypothesis (see lcmtypes/detection_t.lcm).
 struct Detection {

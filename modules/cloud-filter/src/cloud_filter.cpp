@@ -76,14 +76,7 @@ CloudFilterParams loadCloudFilterParams(const std::string& yaml_file) {
   CloudFilterParams params;
   CLI::App app("cloud-filter config");
   addCloudFilterOptions(app, params);
-  app.config_formatter(std::make_shared<YamlConfig>());
-  app.allow_config_extras(CLI::config_extras_mode::error);
-  app.set_config("--config", yaml_file, "", true);
-  try {
-    app.parse(std::vector<std::string>{});
-  } catch (const CLI::ParseError& e) {
-    throw std::runtime_error(yaml_file + ": " + e.what());
-  }
+  loadYamlOptions(app, yaml_file);
   return params;
 }
 

@@ -11,16 +11,6 @@ namespace rgbd {
 
 using hog::kCellSize;
 
-std::string methodName(DetectionMethod method) {
-  switch (method) {
-    case DetectionMethod::kImageOnly: return "image-only";
-    case DetectionMethod::kMultiScale: return "multi-scale";
-    case DetectionMethod::kSingleScale: return "single-scale";
-    case DetectionMethod::kTargetScaling: return "target-scaling";
-  }
-  return "unknown";
-}
-
 std::vector<DetectionMethod> allMethods() {
   return {DetectionMethod::kImageOnly, DetectionMethod::kMultiScale, DetectionMethod::kSingleScale,
           DetectionMethod::kTargetScaling};

@@ -177,14 +177,7 @@ SegmenterParams loadSegmenterParams(const std::string& yaml_file) {
   SegmenterParams params;
   CLI::App app("segmenter config");
   addSegmenterOptions(app, params);
-  app.config_formatter(std::make_shared<YamlConfig>());
-  app.allow_config_extras(CLI::config_extras_mode::error);
-  app.set_config("--config", yaml_file, "", true);
-  try {
-    app.parse(std::vector<std::string>{});
-  } catch (const CLI::ParseError& e) {
-    throw std::runtime_error(yaml_file + ": " + e.what());
-  }
+  loadYamlOptions(app, yaml_file);
   return params;
 }
 

@@ -168,16 +168,6 @@ cv::Vec3b segmentColor(int id) {
   return hsvToRgb(hue, sat, val);
 }
 
-std::string methodName(DetectionMethod method) {
-  switch (method) {
-    case DetectionMethod::kImageOnly: return "image-only";
-    case DetectionMethod::kMultiScale: return "multi-scale";
-    case DetectionMethod::kSingleScale: return "single-scale";
-    case DetectionMethod::kTargetScaling: return "target-scaling";
-  }
-  return "method-" + std::to_string(static_cast<int>(method));
-}
-
 cv::Mat renderOverlay(const RgbdFrame& frame, const Segmentation* segmentation, const DetectionList* detections,
                       const std::vector<BoxLabel>& truth, const OverlayOptions& options) {
   cv::Mat img;

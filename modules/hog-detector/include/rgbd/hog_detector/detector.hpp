@@ -33,8 +33,6 @@
 
 namespace rgbd {
 
-/// "image-only", "multi-scale", "single-scale", "target-scaling".
-std::string methodName(DetectionMethod method);
 /// Parses a name of methodName; throws std::invalid_argument listing the names.
 DetectionMethod parseMethod(const std::string& name);
 /// All four, in the report's Table 1 order.

@@ -21,8 +21,6 @@ namespace rgbd::viewer {
 /// every view, black for 0, never close to red (red marks the best detection).
 cv::Vec3b segmentColor(int id);
 
-/// "image-only", "multi-scale", "single-scale", "target-scaling".
-std::string methodName(DetectionMethod method);
 
 /// How the colour-image overlay is drawn. Colours are RGB.
 struct OverlayOptions {

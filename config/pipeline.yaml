@@ -11,7 +11,9 @@ modules:
   - name: rgbd-viewer
     command: [rgbd-viewer, --out, "{log_dir}/viewer", --every, "15"]
   - name: hog-detector
-    command: [hog-detector]            # --prototype PHOTO for a real object; default: the generated bag
+    # --prototype PHOTO for a real object (default: the generated bag);
+    # with paper mode add --join-frames 256: its segments come seconds after their frame.
+    command: [hog-detector]
   - name: segmenter
     command: [segmenter]               # --mode paper for the report's kd-tree + union-find
   - name: cloud-filter

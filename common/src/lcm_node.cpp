@@ -156,7 +156,21 @@ void LcmNode::spinOnce(int timeout_ms) {
   int64_t now = nowMicros();
   const int64_t until_status_ms = std::max<int64_t>(0, (next_status_ - now) / 1000);
   const int wait = static_cast<int>(std::min<int64_t>(timeout_ms, until_status_ms));
-  if (lcm_->handleTimeout(wait) < 0 && ok()) reportError("LCM receive failed on " + url_);
+  if (lcm_->handleTimeout(wait) < 0 && ok()) {
+    // The file:// provider says -1 at the end of its log: an offline run is over.
+    if (url_.rfind("file://", 0) == 0) {
+      spdlog::info("{}: end of the log {}", options_.module, url_);
+      requestStop();
+      return;
+    }
+    // Anything else: say so at most once a second and wait, rather than spin.
+    const int64_t now_us = nowMicros();
+    if (now_us - last_receive_error_log_ > 1000000) {
+      reportError("LCM receive failed on " + url_);
+      last_receive_error_log_ = now_us;
+    }
+    usleep(static_cast<useconds_t>(std::max(wait, 1)) * 1000);
+  }
   now = nowMicros();
   if (now >= next_status_) {
     publishStatus();

@@ -4,6 +4,7 @@
 
 #include "rgbd/lcm_node.hpp"
 #include "test_messages.hpp"
+#include "test_support.hpp"
 
 using namespace rgbd;
 
@@ -55,4 +56,29 @@ TEST(LcmNode, BadUrlIsAnError) {
   opts.module = "test-node";
   opts.lcm_url = "nosuchprovider://x";
   EXPECT_THROW(LcmNode node(opts), std::runtime_error);
+}
+
+// An offline run over the file:// provider ends at the end of the log instead of spinning.
+TEST(LcmNode, FileProviderRunEndsAtTheEndOfTheLog) {
+  test::TempDir dir;
+  const std::string log = dir.str() + "/frames.lcmlog";
+  {
+    lcm::LogFile out(log, "w");
+    for (int64_t seq = 0; seq < 3; ++seq) {
+      const frame_t f = test::makeFrame(32, 24, true, seq);
+      std::vector<uint8_t> buf(f.getEncodedSize());
+      f.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      lcm::LogEvent ev{0, 1700000000000000 + seq, "RGBD_FRAME", static_cast<int32_t>(buf.size()), buf.data()};
+      ASSERT_EQ(out.writeEvent(&ev), 0);
+    }
+  }
+  NodeOptions opts;
+  opts.module = "test-node";
+  opts.lcm_url = "file://" + log + "?speed=0";
+  LcmNode node(opts);
+  int seen = 0;
+  node.subscribe<frame_t>("RGBD_FRAME", [&](const frame_t&) { ++seen; }, 10);
+  for (int i = 0; i < 1000 && node.ok(); ++i) node.spinOnce(10);
+  EXPECT_FALSE(node.ok());
+  EXPECT_EQ(seen, 3);
 }

@@ -111,6 +111,7 @@ class LcmNode {
   NodeCounters counters_;
   int8_t state_;
   int64_t handling_since_ = -1;  // receipt time of the message being handled
+  int64_t last_receive_error_log_ = 0;
   std::map<std::string, int64_t> last_seq_;
   std::map<std::string, int64_t> last_reject_log_;
   struct RawHandler {

@@ -4,6 +4,7 @@
 
 #include "rgbd/lcm_node.hpp"
 #include "test_messages.hpp"
+#include "test_log.hpp"
 #include "test_support.hpp"
 
 using namespace rgbd;
@@ -64,13 +65,8 @@ TEST(LcmNode, FileProviderRunEndsAtTheEndOfTheLog) {
   const std::string log = dir.str() + "/frames.lcmlog";
   {
     lcm::LogFile out(log, "w");
-    for (int64_t seq = 0; seq < 3; ++seq) {
-      const frame_t f = test::makeFrame(32, 24, true, seq);
-      std::vector<uint8_t> buf(f.getEncodedSize());
-      f.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm::LogEvent ev{0, 1700000000000000 + seq, "RGBD_FRAME", static_cast<int32_t>(buf.size()), buf.data()};
-      ASSERT_EQ(out.writeEvent(&ev), 0);
-    }
+    for (int64_t seq = 0; seq < 3; ++seq)
+      ASSERT_TRUE(test::appendToLog(out, "RGBD_FRAME", test::makeFrame(32, 24, true, seq), 1700000000000000 + seq));
   }
   NodeOptions opts;
   opts.module = "test-node";

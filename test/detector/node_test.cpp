@@ -18,6 +18,7 @@
 #include "rgbd/segment_list_t.hpp"
 #include "rgbd/segmentation.hpp"
 #include "test_images.hpp"
+#include "test_log.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -26,16 +27,8 @@ const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 
 template <class T>
 void append(lcm::LogFile& log, const std::string& channel, const T& msg, int64_t& t_us, int64_t& n) {
-  std::vector<uint8_t> buf(msg.getEncodedSize());
-  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  lcm::LogEvent e;
-  e.eventnum = n++;
-  e.timestamp = t_us;
+  ASSERT_TRUE(rgbd::test::appendToLog(log, channel, msg, t_us, n++));
   t_us += 33333;
-  e.channel = channel;
-  e.datalen = static_cast<int32_t>(buf.size());
-  e.data = buf.data();
-  ASSERT_EQ(log.writeEvent(&e), 0);
 }
 
 std::map<int64_t, rgbd::detection_list_t> readDetections(const std::string& path) {

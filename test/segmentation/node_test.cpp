@@ -11,6 +11,7 @@
 #include "rgbd/segment_list_t.hpp"
 #include "rgbd/segmentation.hpp"
 #include "synthetic_scene.hpp"
+#include "test_log.hpp"
 #include "test_support.hpp"
 
 TEST(Nodes, CloudFilterAndSegmenterOverUdpm) {
@@ -25,16 +26,7 @@ TEST(Nodes, CloudFilterAndSegmenterOverUdpm) {
       rgbd::RgbdFrame f = scene.frame;
       f.seq = 10 + i;
       f.utime = 1700000000000000 + i * 300000;  // 0.3 s apart: both nodes keep up
-      const rgbd::frame_t msg = rgbd::encodeFrame(f, rgbd::FrameEncoding{});
-      std::vector<uint8_t> buf(msg.getEncodedSize());
-      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm::LogEvent ev;
-      ev.eventnum = i;
-      ev.timestamp = f.utime;
-      ev.channel = "RGBD_FRAME";
-      ev.datalen = static_cast<int32_t>(buf.size());
-      ev.data = buf.data();
-      ASSERT_EQ(log.writeEvent(&ev), 0);
+      ASSERT_TRUE(rgbd::test::appendToLog(log, "RGBD_FRAME", rgbd::encodeFrame(f, rgbd::FrameEncoding{}), f.utime, i));
     }
   }
   const std::string bin = rgbd::test::binDir();

@@ -10,6 +10,7 @@
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "synthetic_scene.hpp"
+#include "test_log.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -60,16 +61,7 @@ TEST(RgbdSegment, LcmLogOfFramesGivesOnePngPerFrame) {
       rgbd::RgbdFrame f = scene.frame;
       f.seq = i;
       f.utime = 1000000 + i;
-      const rgbd::frame_t msg = rgbd::encodeFrame(f, rgbd::FrameEncoding{});
-      std::vector<uint8_t> buf(msg.getEncodedSize());
-      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm::LogEvent ev;
-      ev.eventnum = i;
-      ev.timestamp = f.utime;
-      ev.channel = "RGBD_FRAME";
-      ev.datalen = static_cast<int32_t>(buf.size());
-      ev.data = buf.data();
-      ASSERT_EQ(log.writeEvent(&ev), 0);
+      ASSERT_TRUE(rgbd::test::appendToLog(log, "RGBD_FRAME", rgbd::encodeFrame(f, rgbd::FrameEncoding{}), f.utime, i));
     }
   }
   const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --mode fast --out " + dir.str() + "/out " +

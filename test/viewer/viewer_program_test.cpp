@@ -12,6 +12,7 @@
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/segment_list_t.hpp"
 #include "scene.hpp"
+#include "test_log.hpp"
 #include "test_support.hpp"
 
 using namespace rgbd;
@@ -21,14 +22,7 @@ namespace {
 
 template <class T>
 void writeEvent(lcm::LogFile& log, const std::string& channel, const T& msg, int64_t t) {
-  std::vector<uint8_t> buf(msg.getEncodedSize());
-  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  lcm::LogEvent ev{};
-  ev.timestamp = t;
-  ev.channel = channel;
-  ev.datalen = static_cast<int32_t>(buf.size());
-  ev.data = buf.data();
-  ASSERT_EQ(log.writeEvent(&ev), 0);
+  ASSERT_TRUE(rgbd::test::appendToLog(log, channel, msg, t));
 }
 
 // A log of frames 1..n with their segments and detections.

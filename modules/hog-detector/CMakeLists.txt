@@ -3,8 +3,7 @@ add_library(rgbd_hog_detector
   src/hog.cpp
   src/detector.cpp
   src/prototype.cpp
-  src/options.cpp
-  src/evaluation.cpp)
+  src/options.cpp)
 target_include_directories(rgbd_hog_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_hog_detector PUBLIC rgbd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
@@ -14,13 +13,6 @@ target_compile_definitions(rgbd_hog_detector PRIVATE
 
 add_executable(hog-detector src/main.cpp)
 target_link_libraries(hog-detector PRIVATE rgbd_hog_detector rgbd_node)
-
-# rgbd-eval runs segmenter + detector offline; it needs the segmenter module in this build.
-if(EXISTS ${CMAKE_SOURCE_DIR}/modules/segmenter/CMakeLists.txt AND
-   (NOT RGBD_MODULES OR "segmenter" IN_LIST RGBD_MODULES))
-  add_executable(rgbd-eval tools/rgbd_eval.cpp)
-  target_link_libraries(rgbd-eval PRIVATE rgbd_hog_detector rgbd_segmenter spdlog::spdlog)
-endif()
 
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

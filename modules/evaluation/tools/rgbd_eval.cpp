@@ -13,7 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rgbd/hog_detector/detector.hpp"
-#include "rgbd/hog_detector/evaluation.hpp"
+#include "rgbd/evaluation/table1.hpp"
 #include "rgbd/hog_detector/options.hpp"
 #include "rgbd/segmenter/frame_segmenter.hpp"
 #include "rgbd/sequence_folder.hpp"

@@ -1,4 +1,4 @@
-#include "rgbd/hog_detector/evaluation.hpp"
+#include "rgbd/evaluation/table1.hpp"
 
 #include <algorithm>
 #include <iomanip>

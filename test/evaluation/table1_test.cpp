@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "rgbd/hog_detector/detector.hpp"
-#include "rgbd/hog_detector/evaluation.hpp"
+#include "rgbd/evaluation/table1.hpp"
 
 namespace {
 

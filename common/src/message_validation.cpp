@@ -73,7 +73,8 @@ std::string checkDeclaredSizes<frame_t>(const uint8_t* data, size_t size) {
 }
 template <>
 std::string checkDeclaredSizes<point_cloud_t>(const uint8_t* data, size_t size) {
-  return checkBulk(data, size, 85, "point_cloud_t", {{77, 16}, {81, 12}});
+  // num_points: z + rgb; num_xy: x + y; num_normals: 3 floats; num_packed_normals: 3 int16.
+  return checkBulk(data, size, 94, "point_cloud_t", {{78, 8}, {82, 8}, {86, 12}, {90, 6}});
 }
 template <>
 std::string checkDeclaredSizes<segment_list_t>(const uint8_t* data, size_t size) {
@@ -139,9 +140,22 @@ std::string validate(const point_cloud_t& m) {
   if (static_cast<long long>(m.width) * m.height != m.num_points)
     return "cloud is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " but has " +
            std::to_string(m.num_points) + " points";
-  if (m.num_normals != 0 && m.num_normals != m.num_points)
-    return "cloud has " + std::to_string(m.num_normals) + " normals for " + std::to_string(m.num_points) + " points";
   const bool organized = m.height > 1;
+  if (m.encoding == point_cloud_t::ENCODING_FLOAT) {
+    if (m.num_xy != m.num_points)
+      return "float cloud has " + std::to_string(m.num_xy) + " x/y values for " + std::to_string(m.num_points) + " points";
+    if (m.num_normals != 0 && m.num_normals != m.num_points)
+      return "cloud has " + std::to_string(m.num_normals) + " normals for " + std::to_string(m.num_points) + " points";
+    if (m.num_packed_normals != 0) return "float cloud carries packed normals";
+  } else if (m.encoding == point_cloud_t::ENCODING_GRID) {
+    if (!organized) return "grid-encoded cloud must be organized (height > 1)";
+    if (m.num_xy != 0 || m.num_normals != 0) return "grid-encoded cloud carries x/y or float normals";
+    if (m.num_packed_normals != 0 && m.num_packed_normals != m.num_points)
+      return "cloud has " + std::to_string(m.num_packed_normals) + " normals for " + std::to_string(m.num_points) +
+             " points";
+  } else {
+    return "unknown cloud encoding " + std::to_string(m.encoding);
+  }
   if (organized) {
     if (m.grid_step < 1) return "organized cloud needs grid_step >= 1, got " + std::to_string(m.grid_step);
     const int expected_w = (m.frame_width + m.grid_step - 1) / m.grid_step;
@@ -154,9 +168,9 @@ std::string validate(const point_cloud_t& m) {
     return "unorganized cloud must have grid_step 0, got " + std::to_string(m.grid_step);
   }
   for (int i = 0; i < m.num_points; ++i) {
-    const bool any_nan = std::isnan(m.x[i]) || std::isnan(m.y[i]) || std::isnan(m.z[i]);
+    const bool any_nan = std::isnan(m.z[i]) || (m.num_xy && (std::isnan(m.x[i]) || std::isnan(m.y[i])));
     if (any_nan && !organized) return "unorganized cloud has a NaN at point " + std::to_string(i);
-    if (std::isinf(m.x[i]) || std::isinf(m.y[i]) || std::isinf(m.z[i]))
+    if (std::isinf(m.z[i]) || (m.num_xy && (std::isinf(m.x[i]) || std::isinf(m.y[i]))))
       return "point " + std::to_string(i) + " is infinite";
     if ((static_cast<uint32_t>(m.rgb[i]) >> 24) != 0) return "colour of point " + std::to_string(i) + " is not 0x00RRGGBB";
   }
@@ -164,6 +178,13 @@ std::string validate(const point_cloud_t& m) {
     const float nx = m.normal_x[i], ny = m.normal_y[i], nz = m.normal_z[i];
     if (std::isnan(nx) || std::isnan(ny) || std::isnan(nz)) continue;
     const float n2 = nx * nx + ny * ny + nz * nz;
+    if (!(std::fabs(n2 - 1.0f) < 0.02f)) return "normal " + std::to_string(i) + " is not a unit vector";
+  }
+  for (int i = 0; i < m.num_packed_normals; ++i) {
+    const int16_t nx = m.packed_normal_x[i], ny = m.packed_normal_y[i], nz = m.packed_normal_z[i];
+    if (nx == -32768 || ny == -32768 || nz == -32768) continue;  // unknown
+    const float fx = nx / 32767.0f, fy = ny / 32767.0f, fz = nz / 32767.0f;
+    const float n2 = fx * fx + fy * fy + fz * fz;
     if (!(std::fabs(n2 - 1.0f) < 0.02f)) return "normal " + std::to_string(i) + " is not a unit vector";
   }
   return "";

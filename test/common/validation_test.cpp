@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/message_validation.hpp"
@@ -83,8 +84,12 @@ TEST(Validation, DeclaredSizeOffsetsMatchTheEncoding) {
   EXPECT_EQ(peek32(frame, 70), 64 * 48 * 2);
   const point_cloud_t cloud = makeCloud();
   const auto cloud_buf = encode(cloud);
-  EXPECT_EQ(peek32(cloud_buf, 77), cloud.num_points);
-  EXPECT_EQ(peek32(cloud_buf, 81), cloud.num_normals);
+  EXPECT_EQ(peek32(cloud_buf, 78), cloud.num_points);
+  EXPECT_EQ(peek32(cloud_buf, 82), cloud.num_xy);
+  EXPECT_EQ(peek32(cloud_buf, 86), cloud.num_normals);
+  const point_cloud_t grid = makeGridCloud();
+  EXPECT_EQ(peek32(encode(grid), 90), grid.num_packed_normals);
+  EXPECT_EQ(peek32(encode(grid), 82), 0);
   const segment_list_t seg = makeSegments();
   const auto seg_buf = encode(seg);
   EXPECT_EQ(peek32(seg_buf, 46), seg.label_size);
@@ -107,8 +112,11 @@ TEST(Validation, HugeOrNegativeDeclaredSizesAreRejectedBeforeAllocation) {
   poke32(frame, 66, -5);
   EXPECT_NE(decodeReason<frame_t>(frame).find("negative"), std::string::npos);
   auto cloud = encode(makeCloud());
-  poke32(cloud, 77, 1 << 30);
+  poke32(cloud, 78, 1 << 30);
   EXPECT_NE(decodeReason<point_cloud_t>(cloud), "");
+  auto grid = encode(makeGridCloud());
+  poke32(grid, 90, 1 << 28);
+  EXPECT_NE(decodeReason<point_cloud_t>(grid).find("declares"), std::string::npos);
   auto seg = encode(makeSegments());
   poke32(seg, 50, 100000000);
   EXPECT_NE(decodeReason<segment_list_t>(seg), "");
@@ -161,6 +169,35 @@ TEST(Validation, CloudWrongSizesAndUnknownEnums) {
   m.grid_step = 0;
   m.x[3] = std::nanf("");
   EXPECT_NE(validate(m).find("NaN"), std::string::npos);
+  m = makeCloud();
+  m.encoding = 7;
+  EXPECT_NE(validate(m).find("unknown cloud encoding"), std::string::npos);
+  m = makeCloud();
+  m.num_xy = 0;
+  EXPECT_NE(validate(m), "");
+}
+
+TEST(Validation, GridCloudIsCheckedToo) {
+  EXPECT_EQ(validate(makeGridCloud()), "");
+  point_cloud_t m = makeGridCloud();
+  m.packed_normal_z[2] = 100;  // far from unit length
+  EXPECT_NE(validate(m).find("unit"), std::string::npos);
+  m = makeGridCloud();
+  m.packed_normal_x[2] = m.packed_normal_y[2] = m.packed_normal_z[2] = -32768;  // unknown: fine
+  EXPECT_EQ(validate(m), "");
+  m = makeGridCloud();
+  m.height = 1;
+  m.width = m.num_points;
+  m.grid_step = 0;
+  EXPECT_NE(validate(m).find("organized"), std::string::npos);
+  m = makeGridCloud();
+  m.num_xy = m.num_points;
+  m.x.assign(48, 0.0f);
+  m.y.assign(48, 0.0f);
+  EXPECT_NE(validate(m), "");
+  m = makeGridCloud();
+  m.z[7] = std::numeric_limits<float>::infinity();
+  EXPECT_NE(validate(m).find("infinite"), std::string::npos);
 }
 
 TEST(Validation, SegmentsWrongSizesAndUnknownEnums) {

@@ -48,7 +48,9 @@ inline point_cloud_t makeCloud() {
   m.height = 6;
   m.grid_step = 2;
   m.filter_mode = point_cloud_t::MODE_FAST;
-  m.num_points = m.num_normals = 48;
+  m.encoding = point_cloud_t::ENCODING_FLOAT;
+  m.num_points = m.num_xy = m.num_normals = 48;
+  m.num_packed_normals = 0;
   for (int i = 0; i < 48; ++i) {
     m.x.push_back(0.01f * (i % 8));
     m.y.push_back(0.01f * (i / 8));
@@ -58,6 +60,23 @@ inline point_cloud_t makeCloud() {
     m.normal_y.push_back(0.0f);
     m.normal_z.push_back(-1.0f);
   }
+  return m;
+}
+
+/// makeCloud() in ENCODING_GRID: z + colour + int16 normals (x, y follow from z).
+inline point_cloud_t makeGridCloud() {
+  point_cloud_t m = makeCloud();
+  m.encoding = point_cloud_t::ENCODING_GRID;
+  m.num_xy = m.num_normals = 0;
+  m.x.clear();
+  m.y.clear();
+  m.normal_x.clear();
+  m.normal_y.clear();
+  m.normal_z.clear();
+  m.num_packed_normals = m.num_points;
+  m.packed_normal_x.assign(48, 0);
+  m.packed_normal_y.assign(48, 0);
+  m.packed_normal_z.assign(48, -32767);
   return m;
 }
 

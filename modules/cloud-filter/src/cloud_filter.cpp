@@ -85,16 +85,26 @@ CloudFilter::CloudFilter(const CloudFilterParams& params) : params_(params) {
 }
 
 FilteredCloud CloudFilter::compute(const RgbdFrame& frame) const {
+  FilteredCloud out;
+  compute(frame, out);
+  return out;
+}
+
+void CloudFilter::compute(const RgbdFrame& frame, FilteredCloud& out) const {
   if (!frame.depth.empty() && !frame.color.empty() && frame.depth.size() != frame.color.size())
     throw std::invalid_argument("colour and depth images differ in size");
   if (!frame.depth.empty() && frame.depth.type() != CV_16UC1) throw std::invalid_argument("depth must be CV_16UC1 mm");
   if (!frame.color.empty() && frame.color.type() != CV_8UC3) throw std::invalid_argument("colour must be CV_8UC3 RGB");
   if (const std::string why = frame.camera.problem(); !why.empty()) throw std::invalid_argument("camera: " + why);
-  return params_.paper_mode ? computePaper(frame) : computeFast(frame);
+  if (params_.paper_mode) {
+    out = computePaper(frame);
+  } else {
+    computeFast(frame, out);
+  }
 }
 
-FilteredCloud CloudFilter::computeFast(const RgbdFrame& frame) const {
-  FilteredCloud out;
+void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const {
+  if (!out.cloud || out.cloud.use_count() > 1) out.cloud.reset(new Cloud);
   out.camera = frame.camera;
   out.frame_width = frame.depth.cols;
   out.frame_height = frame.depth.rows;
@@ -104,7 +114,8 @@ FilteredCloud CloudFilter::computeFast(const RgbdFrame& frame) const {
   out.grid_step = params_.grid_step;
   if (frame.depth.empty()) {
     out.grid_step = 0;
-    return out;
+    out.cloud->clear();
+    return;
   }
   const int step = params_.grid_step;
   const int gw = (frame.depth.cols + step - 1) / step;
@@ -167,7 +178,6 @@ FilteredCloud CloudFilter::computeFast(const RgbdFrame& frame) const {
     }
   }
   computeOrganizedNormals(*out.cloud, params_.normal_radius, params_.discontinuity);
-  return out;
 }
 
 void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity) {

@@ -1,6 +1,9 @@
 // cloud-filter: RGBD_FRAME (rgbd::frame_t) -> RGBD_CLOUD (rgbd::point_cloud_t).
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <map>
 
 #include "rgbd/cloud_filter/cloud_filter.hpp"
 #include "rgbd/cloud_filter/point_cloud_conversion.hpp"
@@ -11,6 +14,11 @@
 #include "rgbd/status_t.hpp"
 
 int main(int argc, char** argv) {
+  // Frame-sized buffers (0.3-4 MB) come and go every frame. By default glibc
+  // maps and unmaps each one, and touching fresh pages cost more CPU than the
+  // filter itself (perf: ~30% of this node in page faults). Keep them in the heap.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app("cloud-filter: filters RGB-D frames into point clouds with colours and normals (report 3.1)");
   rgbd::NodeOptions node_options;
   node_options.module = "cloud-filter";
@@ -23,6 +31,14 @@ int main(int argc, char** argv) {
   app.add_option("--queue", queue, "frames queued before old ones are dropped (1-2 for frame streams)")
       ->check(CLI::Range(1, 30))
       ->capture_default_str();
+  rgbd::CloudEncoding encoding = rgbd::CloudEncoding::kGrid;
+  const std::map<std::string, rgbd::CloudEncoding> encodings = {{"grid", rgbd::CloudEncoding::kGrid},
+                                                                {"float", rgbd::CloudEncoding::kFloat}};
+  app.add_option("--cloud-encoding", encoding,
+                 "grid: organized clouds as z + colour + int16 normals (14 B a point, x and y recomputed exactly); "
+                 "float: x, y, z and normals as floats (28 B a point)")
+      ->transform(CLI::CheckedTransformer(encodings, CLI::ignore_case))
+      ->default_str("grid");
   rgbd::addCloudFilterOptions(app, params);
   rgbd::enableYamlConfig(app, "cloud-filter");
   if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
@@ -33,12 +49,17 @@ int main(int argc, char** argv) {
   try {
     rgbd::CloudFilter filter(params);
     rgbd::LcmNode node(node_options);
+    // Kept from frame to frame so their memory is reused.
+    rgbd::FilteredCloud cloud;
+    rgbd::point_cloud_t out;
     node.subscribe<rgbd::frame_t>(
         in_channel,
         [&](const rgbd::frame_t& msg) {
           try {
             const rgbd::RgbdFrame frame = rgbd::decodeFrame(msg);
-            node.publish(out_channel, rgbd::toMessage(filter.compute(frame)));
+            filter.compute(frame, cloud);
+            rgbd::toMessage(cloud, out, encoding);
+            node.publish(out_channel, out);
           } catch (const std::exception& e) {
             node.reportError(std::string("frame ") + std::to_string(msg.seq) + ": " + e.what());
           }

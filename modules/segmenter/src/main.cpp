@@ -1,4 +1,6 @@
 // segmenter: RGBD_CLOUD (rgbd::point_cloud_t) -> RGBD_SEGMENTS (rgbd::segment_list_t).
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -10,6 +12,10 @@
 #include "rgbd/segmenter/segmenter.hpp"
 
 int main(int argc, char** argv) {
+  // Cloud-sized buffers (1-4 MB) come and go every frame; without this glibc maps
+  // and unmaps each one and the page faults of fresh pages cost ~25% of the node (perf).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app("segmenter: segments filtered point clouds into object hypotheses (report 3.2)");
   rgbd::NodeOptions node_options;
   node_options.module = "segmenter";
@@ -35,11 +41,13 @@ int main(int argc, char** argv) {
   try {
     rgbd::Segmenter segmenter(params);
     rgbd::LcmNode node(node_options);
+    rgbd::FilteredCloud cloud;  // kept from frame to frame so its memory is reused
     node.subscribe<rgbd::point_cloud_t>(
         in_channel,
         [&](const rgbd::point_cloud_t& msg) {
           try {
-            rgbd::Segmentation s = segmenter.compute(rgbd::fromMessage(msg));
+            rgbd::fromMessage(msg, cloud);
+            rgbd::Segmentation s = segmenter.compute(cloud);
             s.utime = msg.utime;
             s.seq = msg.seq;
             node.publish(out_channel, rgbd::toMessage(s, label_zlib));

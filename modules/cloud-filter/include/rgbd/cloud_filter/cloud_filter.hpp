@@ -75,9 +75,12 @@ class CloudFilter {
   /// gives an empty cloud (never throws on image content); throws
   /// std::invalid_argument when colour and depth sizes differ or the camera is unusable.
   FilteredCloud compute(const RgbdFrame& frame) const;
+  /// The same into `out`; fast mode reuses the memory of `out.cloud` when no one
+  /// else holds it (a node calls this once per frame: no 3.7 MB allocation each time).
+  void compute(const RgbdFrame& frame, FilteredCloud& out) const;
 
  private:
-  FilteredCloud computeFast(const RgbdFrame& frame) const;
+  void computeFast(const RgbdFrame& frame, FilteredCloud& out) const;
   FilteredCloud computePaper(const RgbdFrame& frame) const;
   CloudFilterParams params_;
 };

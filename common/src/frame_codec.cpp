@@ -76,7 +76,8 @@ RgbdFrame decodeFrame(const frame_t& msg) {
     if (bgr.cols != msg.width || bgr.rows != msg.height)
       throw CodecError("colour JPEG is " + sizeText(bgr) + " but the frame says " + std::to_string(msg.width) + "x" +
                        std::to_string(msg.height));
-    cv::cvtColor(bgr, frame.color, cv::COLOR_BGR2RGB);
+    cv::cvtColor(bgr, bgr, cv::COLOR_BGR2RGB);  // in place: no second 0.9 MB image
+    frame.color = bgr;
   } else if (msg.color_encoding == frame_t::COLOR_RGB8) {
     if (msg.color_data.size() != pixels * 3)
       throw CodecError("raw colour has " + std::to_string(msg.color_data.size()) + " bytes, expected " +
@@ -90,8 +91,7 @@ RgbdFrame decodeFrame(const frame_t& msg) {
   frame.depth = cv::Mat(msg.height, msg.width, CV_16UC1);
   const size_t depth_bytes = pixels * 2;
   if (msg.depth_encoding == frame_t::DEPTH_U16_MM_ZLIB) {
-    std::vector<uint8_t> raw = zlibDecompress(msg.depth_data.data(), msg.depth_data.size(), depth_bytes);
-    std::copy(raw.begin(), raw.end(), frame.depth.data);
+    zlibDecompressInto(msg.depth_data.data(), msg.depth_data.size(), frame.depth.data, depth_bytes);
   } else if (msg.depth_encoding == frame_t::DEPTH_U16_MM) {
     if (msg.depth_data.size() != depth_bytes)
       throw CodecError("raw depth has " + std::to_string(msg.depth_data.size()) + " bytes, expected " +

@@ -18,4 +18,7 @@ std::vector<uint8_t> zlibCompress(const uint8_t* data, size_t size, int level);
 /// throws CodecError naming the problem otherwise (corrupt, short or long).
 std::vector<uint8_t> zlibDecompress(const uint8_t* data, size_t size, size_t expected_size);
 
+/// The same into `out` (`expected_size` bytes, e.g. an image's pixels): no extra copy.
+void zlibDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t expected_size);
+
 }  // namespace rgbd

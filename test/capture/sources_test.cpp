@@ -5,6 +5,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -14,6 +15,7 @@
 using namespace rgbd;
 using namespace rgbd::capture;
 using rgbd::test::TempDir;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -315,4 +317,54 @@ TEST(Registry, ASchemeCanBeAdded) {
   RgbdFrame f;
   EXPECT_TRUE(s->next(f));
   EXPECT_FALSE(s->next(f));
+}
+
+TEST(Preloaded, ReplaysTheFramesFromMemoryWithTheClockGoingOn) {
+  RGBD_REQUIRE_SHARED_DATA(color, "tum/TUM_color.png");
+  RGBD_REQUIRE_SHARED_DATA(depth, "tum/TUM_depth.png");
+  TempDir dir;
+  const RgbdFrame frame = loadImagePair(color, depth, 5000.0, CameraModel{});
+  RgbdFrame second = frame;
+  second.depth = frame.depth.clone();
+  second.depth.at<uint16_t>(0, 0) = 1234;  // tells the two frames apart
+  {
+    SequenceWriter w(dir.str() + "/seq", frame.camera);
+    w.write(frame, 100.0);
+    w.write(second, 100.1);
+  }
+  SourceOptions o;
+  o.uri = "tum:" + dir.str() + "/seq";
+  PreloadedSource source(openSource(o), 10, /*loop=*/true);
+  ASSERT_EQ(source.size(), 2u);
+  fs::remove_all(dir.str() + "/seq");  // from here on nothing is read from disk
+  RgbdFrame f;
+  std::vector<int64_t> utimes, seqs;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(source.next(f));
+    utimes.push_back(f.utime);
+    seqs.push_back(f.seq);
+    EXPECT_EQ(f.depth.at<uint16_t>(0, 0), i % 2 ? 1234 : frame.depth.at<uint16_t>(0, 0)) << i;
+    EXPECT_EQ(cv::norm(f.color, frame.color, cv::NORM_INF), 0.0);
+  }
+  EXPECT_EQ(seqs, (std::vector<int64_t>{0, 1, 2, 3, 4}));
+  // 100.0, 100.1, then one period (0.1 s) after the last: 100.2, 100.3, 100.4.
+  EXPECT_EQ(utimes, (std::vector<int64_t>{100000000, 100100000, 100200000, 100300000, 100400000}));
+
+  PreloadedSource once(std::make_unique<PreloadedSource>(std::move(source)), 1, /*loop=*/false);
+  EXPECT_TRUE(once.next(f));
+  EXPECT_FALSE(once.next(f));
+}
+
+TEST(Preloaded, RefusesALiveSourceAndAnEmptyOne) {
+  struct Live : FrameSource {
+    bool next(RgbdFrame&) override { return false; }
+    std::string name() const override { return "live:"; }
+    bool live() const override { return true; }
+  };
+  struct Empty : FrameSource {
+    bool next(RgbdFrame&) override { return false; }
+    std::string name() const override { return "empty:"; }
+  };
+  EXPECT_NE(errorOf([] { PreloadedSource(std::make_unique<Live>(), 5, true); }).find("live"), std::string::npos);
+  EXPECT_NE(errorOf([] { PreloadedSource(std::make_unique<Empty>(), 5, true); }).find("no frame"), std::string::npos);
 }

@@ -94,6 +94,37 @@ bool SequenceSource::next(RgbdFrame& frame) {
   return true;
 }
 
+// ---- preloaded ---------------------------------------------------------------
+
+PreloadedSource::PreloadedSource(std::unique_ptr<FrameSource> inner, size_t max_frames, bool loop)
+    : name_(inner->name()), loop_(loop) {
+  if (inner->live()) throw SourceError(name_ + ": a live source cannot be preloaded");
+  RgbdFrame f;
+  while (frames_.size() < max_frames && inner->next(f)) {
+    // The next pass must not start before the first, whatever the inner source's looping.
+    if (!frames_.empty() && f.utime <= frames_.back().utime) break;
+    frames_.push_back(f);
+    f = RgbdFrame();  // the cv::Mats are shared: a fresh frame for the next read
+  }
+  if (frames_.empty()) throw SourceError(name_ + ": no frame to preload");
+  const int64_t span = frames_.back().utime - frames_.front().utime;
+  const int64_t period = frames_.size() > 1 ? span / static_cast<int64_t>(frames_.size() - 1) : 33333;
+  span_us_ = span + period;
+}
+
+bool PreloadedSource::next(RgbdFrame& frame) {
+  if (index_ >= frames_.size()) {
+    if (!loop_) return false;
+    index_ = 0;
+    loop_offset_us_ += span_us_;
+  }
+  const RgbdFrame& f = frames_[index_++];
+  frame = f;  // shares the pixels: the caller only reads them (encodeFrame)
+  frame.utime = f.utime + loop_offset_us_;
+  frame.seq = seq_++;
+  return true;
+}
+
 // ---- PCD, image pairs, NYU ----------------------------------------------------
 
 FileListSource::FileListSource(Kind kind, std::vector<Item> items, const SourceOptions& options)

@@ -2,6 +2,7 @@
 // of a recording / dataset) on RGBD_FRAME, with its intrinsics, a sequence
 // number and its capture time. A live sensor that is lost is retried with
 // the node's status DEGRADED; a file source that fails ends the program.
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -27,6 +28,10 @@ bool looksLive(const std::string& uri) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Frame-sized buffers (0.1-1.5 MB) come and go every frame; without this glibc
+  // maps and unmaps each one and pays the page faults of fresh pages every time.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"kinect-capture: publishes RGB-D frames (rgbd::frame_t) from a sensor, a recording or a dataset"};
   NodeOptions node_options;
   node_options.module = "kinect-capture";
@@ -37,7 +42,7 @@ int main(int argc, char** argv) {
   addEncodingOptions(app, encoding);
   std::string channel = kFrameChannel;
   double max_rate = 0.0, speed = 1.0, retry_period = 1.0, duration = 0.0;
-  int decimate = 1;
+  int decimate = 1, preload = 0;
   int64_t max_frames = 0;
   bool wait_for_device = false;
   std::string stamp = "now";
@@ -60,6 +65,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "Stop after this many seconds (0 = no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--preload", preload,
+                 "File sources: read the first N frames into memory once and replay them from there (no file "
+                 "reading or image decoding per frame, as from a live sensor; ~1.5 MB a 640x480 frame; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 2000));
   app.add_flag("--wait-for-device", wait_for_device, "Live sources: retry until the device appears instead of exiting");
   app.add_option("--retry-period", retry_period, "Live sources: seconds between attempts to reopen a lost device")
       ->capture_default_str()
@@ -85,7 +95,13 @@ int main(int argc, char** argv) {
   const bool live_uri = looksLive(source_options.uri);
   std::unique_ptr<FrameSource> source;
   try {
-    source = openSource(source_options);
+    if (preload > 0 && !live_uri) {
+      SourceOptions once = source_options;
+      once.loop = false;
+      source = std::make_unique<PreloadedSource>(openSource(once), static_cast<size_t>(preload), source_options.loop);
+    } else {
+      source = openSource(source_options);
+    }
   } catch (const SourceError& e) {
     if (!(live_uri && wait_for_device)) {
       std::fprintf(stderr, "kinect-capture: %s\n", e.what());
@@ -98,7 +114,7 @@ int main(int argc, char** argv) {
 
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  auto last_publish = Clock::time_point::min();
+  auto last_publish = Clock::time_point::min(), next_due = Clock::time_point::min();
   auto next_retry = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_period));
   const bool file_source = source ? !source->live() : !live_uri;
   int64_t read = 0, published = 0, rate_limited = 0, last_skipped = 0, reconnects = 0;
@@ -165,14 +181,19 @@ int main(int argc, char** argv) {
       }
       waitUntil(first_wall + std::chrono::microseconds(static_cast<int64_t>((frame.utime - first_utime) / speed)));
     }
-    if (max_rate > 0 && last_publish != Clock::time_point::min()) {
+    if (max_rate > 0 && file_source) {
+      // A fixed schedule, one period after the previous slot (not after the previous
+      // publish, which would add the encoding time to every period: 27 Hz for 30).
+      // After falling more than a period behind it starts over instead of bursting.
+      const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / max_rate));
+      if (next_due == Clock::time_point::min() || Clock::now() > next_due + period) next_due = Clock::now();
+      waitUntil(next_due);
+      next_due += period;
+    } else if (max_rate > 0 && last_publish != Clock::time_point::min()) {
       const auto earliest = last_publish + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / max_rate));
-      if (Clock::now() < earliest) {
-        if (!file_source) {  // a live sensor does not wait: this frame is left out
-          ++rate_limited;
-          continue;
-        }
-        waitUntil(earliest);
+      if (Clock::now() < earliest) {  // a live sensor does not wait: this frame is left out
+        ++rate_limited;
+        continue;
       }
     }
     if (!node->ok()) break;

@@ -110,6 +110,27 @@ class FileListSource : public FrameSource {
   int64_t seq_ = 0, base_utime_ = 0, loop_offset_us_ = 0;
 };
 
+/// Another file source read once into memory and replayed from there: a
+/// benchmark's source that costs no file reading or image decoding per frame
+/// (a live sensor delivers decoded images too). Holds at most `max_frames`
+/// frames (~1.5 MB each at 640x480); with options.loop it replays them forever,
+/// capture times continuing one frame period after the last. The frames are
+/// read in the constructor (throws SourceError, e.g. when `inner` gives none).
+class PreloadedSource : public FrameSource {
+ public:
+  PreloadedSource(std::unique_ptr<FrameSource> inner, size_t max_frames, bool loop);
+  bool next(RgbdFrame& frame) override;
+  std::string name() const override { return name_; }
+  size_t size() const { return frames_.size(); }
+
+ private:
+  std::vector<RgbdFrame> frames_;
+  std::string name_;
+  bool loop_;
+  size_t index_ = 0;
+  int64_t seq_ = 0, loop_offset_us_ = 0, span_us_ = 0;
+};
+
 /// Organized cloud -> frame: depth = z in mm (NaN -> 0), colour from rgba,
 /// intrinsics `camera` when given, else estimated from the points.
 RgbdFrame loadPcdFrame(const std::string& path, const CameraModel* camera);

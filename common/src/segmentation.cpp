@@ -12,6 +12,7 @@ std::string methodName(DetectionMethod method) {
     case DetectionMethod::kMultiScale: return "multi-scale";
     case DetectionMethod::kSingleScale: return "single-scale";
     case DetectionMethod::kTargetScaling: return "target-scaling";
+    case DetectionMethod::kWhitenedHog: return "whitened-hog";
   }
   return "method-" + std::to_string(static_cast<int>(method));
 }

@@ -14,7 +14,7 @@
 namespace rgbd {
 
 /// The highest detection_t::METHOD_* value this build knows; raise it with each new method.
-constexpr int8_t kLastDetectionMethod = detection_t::METHOD_TARGET_SCALING;
+constexpr int8_t kLastDetectionMethod = detection_t::METHOD_WHITENED_HOG;
 
 /// Largest image side accepted anywhere (pixels): bigger claims are malformed, not sensors.
 constexpr int kMaxImageSide = 8192;

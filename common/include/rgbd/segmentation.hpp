@@ -40,9 +40,15 @@ struct Segmentation {
 };
 
 /// Detection methods; the values are detection_t::METHOD_*.
-enum class DetectionMethod : int8_t { kImageOnly = 0, kMultiScale = 1, kSingleScale = 2, kTargetScaling = 3 };
+enum class DetectionMethod : int8_t {
+  kImageOnly = 0,
+  kMultiScale = 1,
+  kSingleScale = 2,
+  kTargetScaling = 3,
+  kWhitenedHog = 4,  ///< not in the report: whitened HOG + shape + colour per segment (hog-detector README)
+};
 
-/// "image-only", "multi-scale", "single-scale", "target-scaling": the names of Table 1
+/// "image-only", "multi-scale", "single-scale", "target-scaling", "whitened-hog": the names of Table 1
 /// and of every --methods option; "method-N" for a value this build does not know.
 std::string methodName(DetectionMethod method);
 

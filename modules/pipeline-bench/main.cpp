@@ -5,7 +5,9 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,12 +24,36 @@ using namespace rgbd;
 namespace {
 
 struct Recorder {
-  bench::StageTimes* times;
+  bench::StageTimes* times = nullptr;
+  int64_t count_from = 0, count_to = 0;
+  std::map<std::string, int64_t> published;  // messages per channel received in [count_from, count_to)
   void handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     int64_t utime, seq;
-    if (bench::peekStamp(rbuf->data, rbuf->data_size, utime, seq)) times->add(channel, seq, utime, nowMicros());
+    const int64_t now = nowMicros();
+    if (bench::peekStamp(rbuf->data, rbuf->data_size, utime, seq)) times->add(channel, seq, utime, now);
+    if (now >= count_from && now < count_to) ++published[channel];
   }
 };
+
+// The channel each module of bench.yaml publishes: its CPU is divided by these messages.
+const std::map<std::string, std::string> kOutputChannel = {{"kinect-capture", kFrameChannel},
+                                                           {"cloud-filter", kCloudChannel},
+                                                           {"segmenter", kSegmentsChannel},
+                                                           {"hog-detector", kDetectionsChannel}};
+
+// A generated TUM sequence folder (made once): replayed from memory by
+// kinect-capture --preload, so the source costs neither rendering nor decoding.
+std::string generatedSequence(const std::string& out_dir, const std::string& bin_dir) {
+  const std::string dir = out_dir + "/sequence-seg09-floor";
+  if (fs::exists(dir + "/rgb.txt")) return dir;
+  std::string synth = bin_dir + "/rgbd-synth";
+  if (!fs::exists(synth)) synth = "rgbd-synth";
+  const std::string cmd = synth + " --preset seg09-floor --frames 60 --out '" + dir + "' > '" + out_dir + "/synth.log' 2>&1";
+  std::cout << "rgbd-bench: generating " << dir << " (rgbd-synth, once) ..." << std::endl;
+  if (std::system(cmd.c_str()) != 0 || !fs::exists(dir + "/rgb.txt"))
+    throw std::runtime_error("cannot generate the source sequence (" + cmd + "); pass --source");
+  return dir;
+}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -48,14 +74,20 @@ std::string selfBinDir() {
 int main(int argc, char** argv) {
   CLI::App app{"rgbd-bench: throughput, latency percentiles, drops, CPU and memory of the pipeline, per stage and end "
                "to end, at 30 Hz and flat out, fast and paper mode"};
-  std::string pipeline_file = configDir() + "/bench.yaml", source = "synthetic:seg01-near", modes = "fast,paper",
+  std::string pipeline_file = configDir() + "/bench.yaml", source = "", modes = "fast,paper",
               rates = "30,0", out_dir = "out/bench", lcm_url;
   double duration = 20, warmup = 3;
   bool private_network = true;
+  // What cloud-filter, segmenter and kinect-capture set for themselves (mallopt in
+  // their main): keep frame-sized buffers in the heap instead of mapping fresh
+  // pages for each (page faults were 25-30% of every node's CPU). Given to every
+  // module, so a node that does not set it yet (hog-detector) is measured with it too.
+  std::string tunables = "glibc.malloc.mmap_threshold=67108864:glibc.malloc.trim_threshold=268435456";
   app.add_option("--pipeline", pipeline_file, "Pipeline to measure ({mode}, {rate}, {source} are filled in)")
       ->capture_default_str();
-  app.add_option("--source", source, "Frame source for kinect-capture (a log, a sequence folder, synthetic:...)")
-      ->capture_default_str();
+  app.add_option("--source", source,
+                 "Frame source for kinect-capture (tum:DIR, a sequence folder, synthetic:PRESET, ...); default: a "
+                 "60-frame seg09-floor sequence generated once into --out, replayed from memory");
   app.add_option("--modes", modes, "Comma-separated: fast, paper")->capture_default_str();
   app.add_option("--rates", rates, "Comma-separated capture rates in Hz; 0 = flat out")->capture_default_str();
   app.add_option("--duration", duration, "Seconds measured per run (after the warm-up)")->capture_default_str()
@@ -65,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: the project's, in a private network namespace)");
   app.add_flag("!--host-network", private_network, "Do not enter a private network namespace");
+  app.add_option("--glibc-tunables", tunables, "GLIBC_TUNABLES given to every module (\"\" = none)")
+      ->capture_default_str();
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
 
   launcher::PipelineConfig base;
@@ -89,6 +123,14 @@ int main(int argc, char** argv) {
   const std::string url = resolveLcmUrl(lcm_url);
   setenv("LCM_DEFAULT_URL", url.c_str(), 1);
   fs::create_directories(out_dir);
+  if (source.empty()) {
+    try {
+      source = "tum:" + generatedSequence(out_dir, selfBinDir());
+    } catch (const std::exception& e) {
+      std::cerr << "rgbd-bench: " << e.what() << "\n";
+      return 1;
+    }
+  }
 
   nlohmann::json runs = nlohmann::json::array();
   const std::vector<std::string> stages = {kFrameChannel, kCloudChannel, kSegmentsChannel, kDetectionsChannel};
@@ -104,36 +146,54 @@ int main(int argc, char** argv) {
           m.command = launcher::expandCommand(m.command, {{"mode", mode}, {"rate", rate}, {"source", source},
                                                           {"log_dir", config.log_dir}});
         bench::StageTimes times(stages);
-        Recorder recorder{&times};
+        Recorder recorder;
+        recorder.times = &times;
+        const double load_start = bench::loadAverage1();
         std::vector<lcm::Subscription*> subs;
         for (const std::string& channel : stages) {
           subs.push_back(lcm.subscribe(channel, &Recorder::handle, &recorder));
           subs.back()->setQueueCapacity(100);  // the bench must not be the one dropping
         }
         std::cout << "rgbd-bench: " << label << " ..." << std::flush;
-        launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(),
-                                        {"LCM_DEFAULT_URL=" + url});
+        std::vector<std::string> env = {"LCM_DEFAULT_URL=" + url};
+        if (!tunables.empty()) env.push_back("GLIBC_TUNABLES=" + tunables);
+        launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(), env);
         supervisor.startAll();
         const int64_t start = nowMicros(), measure_from = start + static_cast<int64_t>(warmup * 1e6),
                       measure_to = measure_from + static_cast<int64_t>(duration * 1e6);
+        recorder.count_from = measure_from;
+        recorder.count_to = measure_to;
         std::map<std::string, bench::ProcessSample> first, last;
+        std::map<std::string, int64_t> first_t, last_t;  // when each was sampled
         std::map<std::string, double> rss_max;
-        bool sampled_first = false;
         int64_t next_sample = measure_from;
         while (nowMicros() < measure_to + 1000000 && supervisor.processes().size()) {  // +1 s for the tail to arrive
           lcm.handleTimeout(20);
           for (const std::string& e : supervisor.poll(nowMicros())) std::cout << "\n  " << e;
           const int64_t now = nowMicros();
           if (now >= next_sample && now <= measure_to) {
+            const bench::ProcessSample self = bench::sampleProcess(getpid());
+            if (self.ok) {
+              if (!first.count("rgbd-bench")) {
+                first["rgbd-bench"] = self;
+                first_t["rgbd-bench"] = now;
+              }
+              last["rgbd-bench"] = self;
+              last_t["rgbd-bench"] = now;
+              rss_max["rgbd-bench"] = std::max(rss_max["rgbd-bench"], self.rss_mb);
+            }
             for (const auto& p : supervisor.processes()) {
               if (p.pid <= 0) continue;
               const bench::ProcessSample s = bench::sampleProcess(p.pid);
               if (!s.ok) continue;
-              if (!sampled_first) first[p.spec.name] = s;
+              if (!first.count(p.spec.name)) {
+                first[p.spec.name] = s;
+                first_t[p.spec.name] = now;
+              }
               last[p.spec.name] = s;
+              last_t[p.spec.name] = now;
               rss_max[p.spec.name] = std::max(rss_max[p.spec.name], s.rss_mb);
             }
-            sampled_first = true;
             next_sample = now + 500000;
           }
         }
@@ -143,11 +203,28 @@ int main(int argc, char** argv) {
         run["mode"] = mode;
         run["rate"] = rate == "0" ? "flat out" : rate + " Hz";
         run["source"] = source;
+        run["glibc_tunables"] = tunables;
         run["result"] = times.summary(measure_from, measure_to);
+        run["stage_order"] = nlohmann::json::array();
+        for (size_t i = 1; i < stages.size(); ++i) run["stage_order"].push_back(stages[i - 1] + " -> " + stages[i]);
+        run["load_start"] = std::round(load_start * 100) / 100;
+        run["load_end"] = std::round(bench::loadAverage1() * 100) / 100;
+        run["published"] = recorder.published;
         run["processes"] = nlohmann::json::object();
+        auto round1 = [](double x) { return std::isfinite(x) ? nlohmann::json(std::round(x * 10) / 10) : nlohmann::json(nullptr); };
         for (const auto& [name, s] : last) {
-          const double cpu = first.count(name) ? (s.cpu_seconds - first[name].cpu_seconds) / duration * 100.0 : 0.0;
-          run["processes"][name] = {{"cpu_percent", std::round(cpu * 10) / 10}, {"rss_mb_max", std::round(rss_max[name] * 10) / 10}};
+          // CPU over the time between this process's first and last sample (a restarted one is cut short).
+          const double seconds = (last_t[name] - first_t[name]) / 1e6;
+          const double cpu_s = s.cpu_seconds - first[name].cpu_seconds;
+          nlohmann::json pj = {{"cpu_percent", round1(seconds > 0 ? cpu_s / seconds * 100.0 : 0.0)},
+                               {"rss_mb_max", round1(rss_max[name])}};
+          auto ch = kOutputChannel.find(name);
+          if (ch != kOutputChannel.end() && seconds > 0) {
+            // Messages it published in the sampled span, from the bench's own count over the window.
+            const double published = recorder.published[ch->second] * seconds / duration;
+            pj["cpu_ms_per_message"] = round1(bench::cpuMsPerMessage(cpu_s, static_cast<int64_t>(std::llround(published))));
+          }
+          run["processes"][name] = pj;
         }
         runs.push_back(run);
         std::cout << " " << run["result"]["throughput_hz"].get<double>() << " Hz out, end-to-end p99 "
@@ -159,7 +236,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream(out_dir + "/bench.json") << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
-  const std::string table = bench::markdownTable(runs);
+  const std::string table = bench::sideBySideTable(runs) + "\n" + bench::markdownTable(runs);
   std::ofstream(out_dir + "/bench.md") << table;
   std::cout << "\n" << table << "\nrgbd-bench: wrote " << out_dir << "/bench.json and bench.md\n";
   return 0;

@@ -58,3 +58,32 @@ TEST(PeekStamp, ReadsUtimeAndSeqAfterTheFingerprint) {
   EXPECT_EQ(seq, 3);
   EXPECT_FALSE(peekStamp(buf, 10, utime, seq));
 }
+
+TEST(Tables, SideBySideHasOneColumnPerRunAndTheMeasures) {
+  StageTimes t({"F", "C", "D"});
+  for (int seq = 0; seq < 10; ++seq) {
+    const int64_t f = 1000000 + seq * 33000;
+    t.add("F", seq, f - 2000, f);
+    t.add("C", seq, f - 2000, f + 5000);
+    t.add("D", seq, f - 2000, f + 15000);
+  }
+  nlohmann::json fast = {{"mode", "fast"}, {"rate", "30 Hz"}, {"result", t.summary(1000000, 1330000)},
+                         {"load_start", 1.5}, {"load_end", 2.0},
+                         {"processes", {{"cloud-filter", {{"cpu_percent", 12.0}, {"cpu_ms_per_message", 4.0}, {"rss_mb_max", 90.0}}}}}};
+  nlohmann::json paper = fast;
+  paper["mode"] = "paper";
+  paper["processes"] = nlohmann::json::object();  // a run without samples still gives a table
+  const std::string table = sideBySideTable(nlohmann::json::array({fast, paper}));
+  EXPECT_NE(table.find("| measure | fast, 30 Hz | paper, 30 Hz |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| end to end p50 / p95 / p99 ms | 17.0 / 17.0 / 17.0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| F -> C p50 / p95 / p99 ms | 5.0 / 5.0 / 5.0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| cloud-filter CPU ms per message out | 4.0 | - |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| load average (1 min) at start / end | 1.5 / 2.0 |"), std::string::npos) << table;
+  EXPECT_NE(markdownTable(nlohmann::json::array({fast})).find("| fast | 30 Hz |"), std::string::npos);
+}
+
+TEST(Tables, CpuMsPerMessage) {
+  EXPECT_DOUBLE_EQ(cpuMsPerMessage(0.5, 100), 5.0);
+  EXPECT_TRUE(std::isnan(cpuMsPerMessage(0.5, 0)));
+  EXPECT_GT(loadAverage1(), -1.0);
+}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -132,6 +133,74 @@ std::string markdownTable(const nlohmann::json& runs) {
         << " | " << fmt(s["throughput_hz"]) << " | " << s["dropped"].get<int64_t>() << " of " << s["frames"].get<int64_t>()
         << " | " << fmt(e["p50_ms"]) << " / " << fmt(e["p95_ms"]) << " / " << fmt(e["p99_ms"]) << " | " << stages << " | "
         << cpu << " | " << rss << " |\n";
+  }
+  return out.str();
+}
+
+double cpuMsPerMessage(double cpu_seconds, int64_t published) {
+  return published > 0 ? cpu_seconds * 1000.0 / static_cast<double>(published) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double loadAverage1() {
+  std::ifstream in("/proc/loadavg");
+  double load = std::numeric_limits<double>::quiet_NaN();
+  in >> load;
+  return load;
+}
+
+std::string sideBySideTable(const nlohmann::json& runs) {
+  auto fmt = [](const nlohmann::json& v) {
+    if (v.is_null() || !v.is_number()) return std::string("-");
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.1f", v.get<double>());
+    return std::string(buf);
+  };
+  auto triple = [&](const nlohmann::json& p) {
+    if (!p.is_object()) return std::string("-");
+    return fmt(p["p50_ms"]) + " / " + fmt(p["p95_ms"]) + " / " + fmt(p["p99_ms"]);
+  };
+  // Rows in a stable order: the union of the stages and processes of all runs.
+  std::vector<std::string> stages, processes;
+  auto addUnique = [](std::vector<std::string>& v, const std::string& s) {
+    if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
+  };
+  for (const auto& r : runs) {
+    if (r.contains("stage_order"))
+      for (const auto& st : r["stage_order"]) addUnique(stages, st.get<std::string>());
+    for (const auto& [name, p] : r["result"]["stages"].items()) addUnique(stages, name);
+    for (const auto& [name, p] : r["processes"].items()) addUnique(processes, name);
+  }
+  std::ostringstream out;
+  out << "| measure |";
+  for (const auto& r : runs) out << " " << r["mode"].get<std::string>() << ", " << r["rate"].get<std::string>() << " |";
+  out << "\n|---|";
+  for (size_t i = 0; i < runs.size(); ++i) out << "---|";
+  out << "\n";
+  auto row = [&](const std::string& name, const std::function<std::string(const nlohmann::json&)>& cell) {
+    out << "| " << name << " |";
+    for (const auto& r : runs) out << " " << cell(r) << " |";
+    out << "\n";
+  };
+  row("load average (1 min) at start / end", [&](const nlohmann::json& r) {
+    return fmt(r.value("load_start", nlohmann::json())) + " / " + fmt(r.value("load_end", nlohmann::json()));
+  });
+  row("input Hz (frames published)", [&](const nlohmann::json& r) { return fmt(r["result"]["input_hz"]); });
+  row("output Hz (detections)", [&](const nlohmann::json& r) { return fmt(r["result"]["throughput_hz"]); });
+  row("frames without detections", [&](const nlohmann::json& r) {
+    return std::to_string(r["result"]["dropped"].get<int64_t>()) + " of " + std::to_string(r["result"]["frames"].get<int64_t>());
+  });
+  row("end to end p50 / p95 / p99 ms", [&](const nlohmann::json& r) { return triple(r["result"]["end_to_end"]); });
+  for (const std::string& st : stages)
+    row(st + " p50 / p95 / p99 ms", [&](const nlohmann::json& r) {
+      return r["result"]["stages"].contains(st) ? triple(r["result"]["stages"][st]) : std::string("-");
+    });
+  auto proc = [&](const nlohmann::json& r, const std::string& name, const char* key) {
+    return r["processes"].contains(name) ? fmt(r["processes"][name].value(key, nlohmann::json())) : std::string("-");
+  };
+  for (const std::string& p : processes) {
+    row(p + " CPU %", [&](const nlohmann::json& r) { return proc(r, p, "cpu_percent"); });
+    row(p + " CPU ms per message out", [&](const nlohmann::json& r) { return proc(r, p, "cpu_ms_per_message"); });
+    row(p + " RSS MB max", [&](const nlohmann::json& r) { return proc(r, p, "rss_mb_max"); });
   }
   return out.str();
 }

@@ -51,7 +51,19 @@ ProcessSample sampleProcess(pid_t pid);
 /// utime then seq (frame, cloud, segments, detections); false when too short.
 bool peekStamp(const void* data, size_t size, int64_t& utime, int64_t& seq);
 
-/// A Markdown table of rgbd-bench's JSON runs.
+/// A Markdown table of rgbd-bench's JSON runs, one row per run.
 std::string markdownTable(const nlohmann::json& runs);
+
+/// The runs side by side, one column per run (fast and paper, 30 Hz and flat
+/// out) and one row per measure: rates, drops, end-to-end and per-stage
+/// p50/p95/p99, and per process CPU %, CPU ms per message it published, RSS.
+std::string sideBySideTable(const nlohmann::json& runs);
+
+/// CPU milliseconds per message published: `cpu_seconds` over `published`
+/// messages (NaN when none was published).
+double cpuMsPerMessage(double cpu_seconds, int64_t published);
+
+/// The 1-minute load average of the machine (/proc/loadavg), NaN when unreadable.
+double loadAverage1();
 
 }  // namespace rgbd::bench

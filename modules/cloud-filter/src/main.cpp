@@ -6,6 +6,7 @@
 #include <map>
 
 #include "rgbd/cloud_filter/cloud_filter.hpp"
+#include "rgbd/cloud_filter/latest_worker.hpp"
 #include "rgbd/cloud_filter/point_cloud_conversion.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/frame_t.hpp"
@@ -39,6 +40,12 @@ int main(int argc, char** argv) {
                  "float: x, y, z and normals as floats (28 B a point)")
       ->transform(CLI::CheckedTransformer(encodings, CLI::ignore_case))
       ->default_str("grid");
+  bool latest_only = true;
+  app.add_option("--latest-only", latest_only,
+                 "Filter on a thread of its own, always the newest frame, while frames keep arriving (false: in the "
+                 "LCM handler, where LCM's full queue drops the newest frames, so a filter slower than the frame rate "
+                 "works on old ones)")
+      ->capture_default_str();
   rgbd::addCloudFilterOptions(app, params);
   rgbd::enableYamlConfig(app, "cloud-filter");
   if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
@@ -49,23 +56,50 @@ int main(int argc, char** argv) {
   try {
     rgbd::CloudFilter filter(params);
     rgbd::LcmNode node(node_options);
-    // Kept from frame to frame so their memory is reused.
+    // Kept from frame to frame so their memory is reused (used by one thread at a time).
     rgbd::FilteredCloud cloud;
     rgbd::point_cloud_t out;
+    auto work = [&](const rgbd::frame_t& msg) {
+      try {
+        const rgbd::RgbdFrame frame = rgbd::decodeFrame(msg);
+        filter.compute(frame, cloud);
+        rgbd::toMessage(cloud, out, encoding);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string("frame ") + std::to_string(msg.seq) + ": " + e.what());
+      }
+      return out;
+    };
+    if (!latest_only) {
+      node.subscribe<rgbd::frame_t>(
+          in_channel,
+          [&](const rgbd::frame_t& msg) {
+            try {
+              node.publish(out_channel, work(msg));
+            } catch (const std::exception& e) {
+              node.reportError(e.what());
+            }
+          },
+          queue);
+      return node.run();
+    }
+    rgbd::LatestWorker<rgbd::frame_t, rgbd::point_cloud_t> worker(work);
     node.subscribe<rgbd::frame_t>(
-        in_channel,
-        [&](const rgbd::frame_t& msg) {
-          try {
-            const rgbd::RgbdFrame frame = rgbd::decodeFrame(msg);
-            filter.compute(frame, cloud);
-            rgbd::toMessage(cloud, out, encoding);
-            node.publish(out_channel, out);
-          } catch (const std::exception& e) {
-            node.reportError(std::string("frame ") + std::to_string(msg.seq) + ": " + e.what());
-          }
+        in_channel, [&](const rgbd::frame_t& msg) {
+          if (worker.offer(msg)) node.countDropped(1);  // a newer frame came before this one was started
         },
         queue);
-    return node.run();
+    while (node.ok()) {
+      // Short waits while filtering: the result goes out within ~2 ms of being ready.
+      node.spinOnce(worker.busy() ? 2 : 50);
+      while (auto r = worker.takeResult()) {
+        if (r->error.empty()) {
+          node.publish(out_channel, r->out);
+        } else {
+          node.reportError(r->error);
+        }
+      }
+    }
+    return node.run();  // ok() is false: the last heartbeat and the summary line
   } catch (const std::exception& e) {
     std::cerr << "cloud-filter: " << e.what() << "\n";
     return 1;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "rgbd/cloud_filter/latest_worker.hpp"
 #include "rgbd/cloud_filter/point_cloud_conversion.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/lcm_node.hpp"
@@ -31,6 +32,12 @@ int main(int argc, char** argv) {
   app.add_option("--label-zlib", label_zlib, "zlib level of the label image (-1 = raw)")
       ->check(CLI::Range(-1, 9))
       ->capture_default_str();
+  bool latest_only = true;
+  app.add_option("--latest-only", latest_only,
+                 "Segment on a thread of its own, always the newest cloud, while clouds keep arriving (false: in the "
+                 "LCM handler, where LCM's full queue drops the newest clouds, so a segmenter slower than the frame "
+                 "rate works on old ones)")
+      ->capture_default_str();
   rgbd::addSegmenterOptions(app, params);
   rgbd::enableYamlConfig(app, "segmenter");
   if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
@@ -41,22 +48,49 @@ int main(int argc, char** argv) {
   try {
     rgbd::Segmenter segmenter(params);
     rgbd::LcmNode node(node_options);
-    rgbd::FilteredCloud cloud;  // kept from frame to frame so its memory is reused
+    rgbd::FilteredCloud cloud;  // kept from frame to frame so its memory is reused (one thread at a time)
+    auto work = [&](const rgbd::point_cloud_t& msg) {
+      try {
+        rgbd::fromMessage(msg, cloud);
+        rgbd::Segmentation s = segmenter.compute(cloud);
+        s.utime = msg.utime;
+        s.seq = msg.seq;
+        return rgbd::toMessage(s, label_zlib);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string("cloud ") + std::to_string(msg.seq) + ": " + e.what());
+      }
+    };
+    if (!latest_only) {
+      node.subscribe<rgbd::point_cloud_t>(
+          in_channel,
+          [&](const rgbd::point_cloud_t& msg) {
+            try {
+              node.publish(out_channel, work(msg));
+            } catch (const std::exception& e) {
+              node.reportError(e.what());
+            }
+          },
+          queue);
+      return node.run();
+    }
+    rgbd::LatestWorker<rgbd::point_cloud_t, rgbd::segment_list_t> worker(work);
     node.subscribe<rgbd::point_cloud_t>(
-        in_channel,
-        [&](const rgbd::point_cloud_t& msg) {
-          try {
-            rgbd::fromMessage(msg, cloud);
-            rgbd::Segmentation s = segmenter.compute(cloud);
-            s.utime = msg.utime;
-            s.seq = msg.seq;
-            node.publish(out_channel, rgbd::toMessage(s, label_zlib));
-          } catch (const std::exception& e) {
-            node.reportError(std::string("cloud ") + std::to_string(msg.seq) + ": " + e.what());
-          }
+        in_channel, [&](const rgbd::point_cloud_t& msg) {
+          if (worker.offer(msg)) node.countDropped(1);  // a newer cloud came before this one was started
         },
         queue);
-    return node.run();
+    while (node.ok()) {
+      // Short waits while segmenting: the result goes out within ~2 ms of being ready.
+      node.spinOnce(worker.busy() ? 2 : 50);
+      while (auto r = worker.takeResult()) {
+        if (r->error.empty()) {
+          node.publish(out_channel, r->out);
+        } else {
+          node.reportError(r->error);
+        }
+      }
+    }
+    return node.run();  // ok() is false: the last heartbeat and the summary line
   } catch (const std::exception& e) {
     std::cerr << "segmenter: " << e.what() << "\n";
     return 1;

@@ -35,6 +35,9 @@ rgbd::Segment segmentAt(int id, cv::Rect box, float radius = 0.15f) {
 
 rgbd::DetectorParams nativeSizeParams() {
   rgbd::DetectorParams p;
+  // The report's four, multi-scale deciding (whitened_test.cpp tests whitened-hog).
+  p.methods = {DetectionMethod::kMultiScale, DetectionMethod::kSingleScale, DetectionMethod::kTargetScaling,
+               DetectionMethod::kImageOnly};
   p.prototype_max_side = 0;  // the synthetic prototype at its own 96x128
   return p;
 }

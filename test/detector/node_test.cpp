@@ -104,7 +104,7 @@ TEST(HogDetectorNode, ReplayAtAnySpeedGivesTheInProcessDetections) {
   const std::string bin = rgbd::test::binDir(), slow = dir.str() + "/x1.lcmlog", fast = dir.str() + "/x5.lcmlog";
   const rgbd::test::CommandResult r = rgbd::test::runInPrivateNetwork(
       "export LCM_DEFAULT_URL='" + kUrl + "'\n" + bin + "/hog-detector --prototype " + proto_path +
-      " --prototype-max-side 0 &\nD=$!\nsleep 1.5\n"
+      " --prototype-max-side 0 --methods multi-scale,single-scale,target-scaling,image-only &\nD=$!\nsleep 1.5\n"
       "lcm-logger --quiet " + slow + " &\nL=$!\nsleep 0.5\nlcm-logplayer " + in_log + "\nsleep 1.5\nkill -INT $L\nwait $L\n"
       "lcm-logger --quiet " + fast + " &\nL=$!\nsleep 0.5\nlcm-logplayer -s 5 " + in_log +
       "\nsleep 1.5\nkill -INT $L\nwait $L\nkill -INT $D\nwait $D\necho detector-exit=$?\n");
@@ -112,6 +112,8 @@ TEST(HogDetectorNode, ReplayAtAnySpeedGivesTheInProcessDetections) {
 
   rgbd::DetectorParams params;
   params.prototype_max_side = 0;
+  params.methods = {rgbd::DetectionMethod::kMultiScale, rgbd::DetectionMethod::kSingleScale,
+                    rgbd::DetectionMethod::kTargetScaling, rgbd::DetectionMethod::kImageOnly};
   rgbd::HogDetector reference(params);
   reference.setPrototypes({rgbd::loadPrototype(proto_path)});
   for (const std::string& log : {slow, fast}) {

@@ -1,6 +1,7 @@
 #include "rgbd/hog_detector/detector.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -16,11 +17,17 @@ std::vector<DetectionMethod> allMethods() {
           DetectionMethod::kTargetScaling};
 }
 
+std::string defaultModelPath() {
+  if (const char* env = std::getenv("RGBD_DEFAULT_MODEL"); env && *env) return env;
+  return RGBD_DEFAULT_MODEL;
+}
+
 DetectionMethod parseMethod(const std::string& name) {
   for (DetectionMethod m : allMethods())
     if (methodName(m) == name) return m;
+  if (name == methodName(DetectionMethod::kWhitenedHog)) return DetectionMethod::kWhitenedHog;
   throw std::invalid_argument("unknown detection method '" + name +
-                              "' (use image-only, multi-scale, single-scale, target-scaling)");
+                              "' (use image-only, multi-scale, single-scale, target-scaling, whitened-hog)");
 }
 
 float sizePriorWeight(double radius_m, double mean_m, double sd_m) {
@@ -69,6 +76,43 @@ HogDetector::HogDetector(DetectorParams params) : params_(std::move(params)), ex
   if (params_.prototype_max_side < 0) throw std::invalid_argument("detector: prototype_max_side must be >= 0");
   const int n = static_cast<int>(std::floor((params_.max_scale - params_.min_scale) / params_.scale_step + 1e-6)) + 1;
   for (int i = 0; i < n; ++i) scales_.push_back(params_.min_scale + i * params_.scale_step);
+  if (std::find(params_.methods.begin(), params_.methods.end(), DetectionMethod::kWhitenedHog) !=
+      params_.methods.end())
+    setModel(whitened::Model::load(params_.whitened_model.empty() ? defaultModelPath() : params_.whitened_model));
+}
+
+void HogDetector::setModel(const whitened::Model& model) {
+  scorer_ = std::make_unique<whitened::Scorer>(model, params_.whitened_terms, params_.whitened_min_side_px);
+}
+
+double HogDetector::whitenedThreshold() const {
+  if (params_.whitened_threshold >= 0) return params_.whitened_threshold;
+  return scorer_ ? scorer_->combiner().threshold : 0.5;
+}
+
+std::vector<Detection> HogDetector::whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation) {
+  if (!scorer_) throw std::logic_error("detector: whitened-hog needs a model (setModel)");
+  std::vector<Detection> out;
+  const double threshold = whitenedThreshold();
+  std::map<int, const Segment*> by_id;
+  for (const Segment& s : segmentation.segments) by_id[s.id] = &s;
+  for (const whitened::SegmentScore& s : scorer_->score(color, segmentation)) {
+    ++stats_.hypotheses;
+    if (s.probability < threshold) continue;  // the learned threshold: a frame may have no detection
+    Detection d;
+    d.segment_id = s.segment_id;
+    d.method = DetectionMethod::kWhitenedHog;
+    d.score = s.probability;
+    d.hog_score = s.hog;
+    d.size_weight = 1.0f;
+    d.prototype = s.prototype;
+    d.prototype_scale = s.box_scale;
+    d.box = s.box & cv::Rect(0, 0, color.cols, color.rows);
+    if (d.box.empty()) d.box = by_id.at(s.segment_id)->bbox;
+    d.centroid = by_id.at(s.segment_id)->centroid;
+    out.push_back(d);
+  }
+  return out;
 }
 
 HogDetector::ScaledPrototype HogDetector::prepare(const Prototype& p, double scale) const {
@@ -186,6 +230,7 @@ std::vector<Detection> HogDetector::hypotheses(DetectionMethod method, const cv:
 
 std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const cv::Mat& color,
                                                    const hog::BlockGrid& grid, const Segmentation& segmentation) {
+  if (method == DetectionMethod::kWhitenedHog) return whitenedHypotheses(color, segmentation);
   std::vector<Detection> out;
   if (method == DetectionMethod::kImageOnly) {
     for (size_t p = 0; p < prototypes_.size(); ++p)
@@ -265,7 +310,9 @@ std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const
 }
 
 DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segmentation) {
-  if (prototypes_.empty()) throw std::logic_error("detector: setPrototypes() before detect()");
+  const bool report_method = std::any_of(params_.methods.begin(), params_.methods.end(),
+                                         [](DetectionMethod m) { return m != DetectionMethod::kWhitenedHog; });
+  if (report_method && prototypes_.empty()) throw std::logic_error("detector: setPrototypes() before detect()");
   if (color.empty() || color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 1))
     throw std::invalid_argument("detector: the frame's colour image must be 8-bit, 1 or 3 channels");
   ++stats_.frames;
@@ -273,7 +320,10 @@ DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segm
   list.utime = segmentation.utime;
   list.seq = segmentation.seq;
   const bool sliding = std::any_of(params_.methods.begin(), params_.methods.end(),
-                                   [](DetectionMethod m) { return m != DetectionMethod::kTargetScaling; });
+                                   [](DetectionMethod m) {
+                                     return m == DetectionMethod::kImageOnly || m == DetectionMethod::kMultiScale ||
+                                            m == DetectionMethod::kSingleScale;
+                                   });
   // One block grid of the whole frame serves every sliding window of every method.
   const hog::BlockGrid grid = sliding ? extractor_.compute(color) : hog::BlockGrid();
   score_cache_.clear();

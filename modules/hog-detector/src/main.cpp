@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <exception>
 #include <optional>
 
@@ -19,7 +20,8 @@
 #include "rgbd/status_t.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"hog-detector: HOG prototype matching on segment images (ARL-TN-0474 sections 3.3-3.4)"};
+  CLI::App app{"hog-detector: HOG detection on segment images: whitened-hog (learned model, --model) and the "
+               "report's prototype matching (ARL-TN-0474 sections 3.3-3.4)"};
   rgbd::NodeOptions node_options;
   node_options.module = "hog-detector";
   rgbd::addNodeOptions(app, node_options);
@@ -42,8 +44,17 @@ int main(int argc, char** argv) {
   if (parsed >= 0) return parsed;
 
   try {
-    rgbd::HogDetector detector(detector_options.resolve());
-    detector.setPrototypes(detector_options.loadPrototypes());
+    const rgbd::DetectorParams params = detector_options.resolve();
+    // A missing or corrupt model stops the node here, naming the file.
+    rgbd::HogDetector detector(params);
+    const bool report_method = std::any_of(params.methods.begin(), params.methods.end(),
+                                           [](rgbd::DetectionMethod m) { return m != rgbd::DetectionMethod::kWhitenedHog; });
+    if (report_method) detector.setPrototypes(detector_options.loadPrototypes());
+    if (detector.scorer())
+      spdlog::info("hog-detector: whitened-hog model {} ({} templates, terms {}, threshold {:.3f})",
+                   params.whitened_model.empty() ? rgbd::defaultModelPath() : params.whitened_model,
+                   detector.scorer()->model().templates.size(), rgbd::whitened::termsName(params.whitened_terms),
+                   detector.whitenedThreshold());
     rgbd::LcmNode node(node_options);
     rgbd::FrameJoiner<rgbd::frame_t, rgbd::segment_list_t> joiner(static_cast<size_t>(join_frames),
                                                                   static_cast<size_t>(join_segments));

@@ -12,6 +12,7 @@ DetectorParams DetectorOptions::resolve() const {
   DetectorParams p = params;
   p.methods.clear();
   for (const std::string& m : methods) p.methods.push_back(parseMethod(m));
+  p.whitened_terms = whitened::parseTerms(whitened_terms);
   if (hog_weighting == "opencv")
     p.hog.weighting = hog::Weighting::kOpenCv;
   else if (hog_weighting == "cell-shared")
@@ -54,8 +55,8 @@ void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
                  "from the generated scenes (build/share/rgbd/prototype_backpack.png)")
       ->type_name("PATH");
   app.add_option("--methods", o.methods,
-                 "Window schemes to run: image-only, multi-scale, single-scale, target-scaling (the first one "
-                 "decides the frame's best detection)")
+                 "Methods to run: whitened-hog (not in the report: learned model, see --model) and the report's "
+                 "image-only, multi-scale, single-scale, target-scaling (the first one decides the frame's best detection)")
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--hog-weighting", o.hog_weighting,
@@ -83,6 +84,21 @@ void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
   app.add_option("--nms-iou", p.nms_iou, "Non-maximum suppression: overlap (IoU) above which the weaker goes")
       ->capture_default_str();
   app.add_option("--max-detections", p.max_detections_per_method, "Hypotheses kept per method after NMS")
+      ->capture_default_str();
+  app.add_option("--model", p.whitened_model,
+                 "whitened-hog: model file written by rgbd-train-detector (default: the one the build trains from "
+                 "the generated scenes, build/share/rgbd/whitened_hog_model.json)")
+      ->type_name("FILE");
+  app.add_option("--whitened-terms", o.whitened_terms,
+                 "whitened-hog: terms that score, any of hog,shape,colour (each subset has its own learned weights "
+                 "and threshold in the model; for ablation)")
+      ->capture_default_str();
+  app.add_option("--whitened-threshold", p.whitened_threshold,
+                 "whitened-hog: report hypotheses whose probability is at least this (< 0 = the model's learned "
+                 "threshold; 0 = every segment)")
+      ->capture_default_str();
+  app.add_option("--whitened-min-side", p.whitened_min_side_px,
+                 "whitened-hog: segment boxes thinner than this many pixels are not scored")
       ->capture_default_str();
 }
 

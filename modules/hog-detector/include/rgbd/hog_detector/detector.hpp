@@ -23,27 +23,34 @@
 // Target scaling always fits (it resizes the segment image).
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/hog_detector/hog.hpp"
 #include "rgbd/hog_detector/prototype.hpp"
+#include "rgbd/hog_detector/whitened.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd {
 
 /// Parses a name of methodName; throws std::invalid_argument listing the names.
 DetectionMethod parseMethod(const std::string& name);
-/// All four, in the report's Table 1 order.
+/// The report's four, in its Table 1 order (whitened-hog, not in the report, is not among them).
 std::vector<DetectionMethod> allMethods();
+/// The model file whitened-hog loads by default: $RGBD_DEFAULT_MODEL, else the one the
+/// build trains from the generated scenes (build/share/rgbd/whitened_hog_model.json).
+std::string defaultModelPath();
 
 enum class SmallSegment { kCentre, kSkip };
 
 struct DetectorParams {
-  /// The first one decides DetectionList::best: the report's main method, multi-scale over segments.
-  std::vector<DetectionMethod> methods = {DetectionMethod::kMultiScale, DetectionMethod::kSingleScale,
-                                          DetectionMethod::kTargetScaling, DetectionMethod::kImageOnly};
+  /// The first one decides DetectionList::best: whitened-hog (issue #8; it beats the report's
+  /// methods on every measure, hog-detector README), then the report's four.
+  std::vector<DetectionMethod> methods = {DetectionMethod::kWhitenedHog, DetectionMethod::kMultiScale,
+                                          DetectionMethod::kSingleScale, DetectionMethod::kTargetScaling,
+                                          DetectionMethod::kImageOnly};
   hog::HogParams hog;
   /// Prototypes are resized so that their longer side is this many pixels (0 = as given);
   /// the report's prototype was 300x300.
@@ -58,6 +65,11 @@ struct DetectorParams {
   SmallSegment small_segment = SmallSegment::kCentre;  ///< a segment box smaller than the window (see above)
   double nms_iou = 0.5;             ///< hypotheses of a method overlapping a better one by more are suppressed
   int max_detections_per_method = 50;  ///< after NMS, the best ones kept
+  // whitened-hog (whitened.hpp): a model file written by rgbd-train-detector.
+  std::string whitened_model;          ///< "" = defaultModelPath()
+  int whitened_terms = whitened::kAllTerms;  ///< which terms score (each subset has its own learned combiner)
+  double whitened_threshold = -1;      ///< on the combined probability; < 0 = the model's learned one
+  int whitened_min_side_px = 12;       ///< segment boxes thinner than this are not scored
 };
 
 /// exp(-(r - mean)^2 / (2 sd^2)), in (0, 1]; 1 at the mean.
@@ -87,6 +99,14 @@ class HogDetector {
  public:
   /// Throws std::invalid_argument on bad parameters (no methods, scales, sd <= 0).
   explicit HogDetector(DetectorParams params = {});
+
+  /// Replaces the whitened-hog model (the constructor loads params.whitened_model when
+  /// whitened-hog is among the methods); throws std::invalid_argument when it lacks the terms.
+  void setModel(const whitened::Model& model);
+  /// The whitened-hog scorer (nullptr when the method is off and no model was set).
+  const whitened::Scorer* scorer() const { return scorer_.get(); }
+  /// The threshold whitened-hog applies (params, else the model's).
+  double whitenedThreshold() const;
 
   /// Prepares the prototypes' descriptors at every scale; throws std::runtime_error
   /// naming the prototype when one is unusable (see prototypeProblem). At least one.
@@ -138,6 +158,8 @@ class HogDetector {
   std::vector<PreparedPrototype> prototypes_;
   DetectorStats stats_;
   std::map<const ScaledPrototype*, std::vector<float>> score_cache_;  // per frame; NaN = not yet computed
+  std::unique_ptr<whitened::Scorer> scorer_;
+  std::vector<Detection> whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation);
 };
 
 }  // namespace rgbd

@@ -13,7 +13,8 @@ namespace rgbd {
 
 struct DetectorOptions {
   std::vector<std::string> prototypes;  ///< image paths
-  std::vector<std::string> methods = {"multi-scale", "single-scale", "target-scaling", "image-only"};
+  std::vector<std::string> methods = {"whitened-hog", "multi-scale", "single-scale", "target-scaling", "image-only"};
+  std::string whitened_terms = "hog,shape,colour";
   std::string hog_weighting = "opencv";  ///< opencv | cell-shared
   std::string small_segment = "centre";  ///< centre | skip
   DetectorParams params;
@@ -26,7 +27,7 @@ struct DetectorOptions {
 
 /// --prototype (repeatable), --methods, --hog-weighting, --prototype-max-side, --min-scale,
 /// --max-scale, --scale-step, --size-prior/--no-size-prior, --size-prior-mean, --size-prior-sd,
-/// --nms-iou, --max-detections.
+/// --nms-iou, --max-detections; whitened-hog: --model, --whitened-terms, --whitened-threshold, --whitened-min-side.
 void addDetectorOptions(CLI::App& app, DetectorOptions& options);
 
 }  // namespace rgbd

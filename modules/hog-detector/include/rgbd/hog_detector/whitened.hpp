@@ -1,0 +1,180 @@
+#pragma once
+// The whitened-hog method (not in the report; issue #8): per segment,
+//  - HOG term: linear discriminant analysis with background statistics
+//    (Hariharan, Malik and Ramanan, ECCV 2012): a template w = (Sigma + lambda I)^-1 (mu_pos - mu_bg),
+//    mu_bg and Sigma from unlabelled frames, Sigma of any window size built from
+//    the stationary autocovariance of HOG blocks at every block offset. The
+//    score z = w.(x - mu_bg) / sqrt(w.(mu_pos - mu_bg)) is in background standard
+//    deviations (a background window has mean 0, sd 1), so windows and templates
+//    compare fairly, and a blank window (all-zero HOG) scores about -w.mu_bg / norm,
+//    not high as with histogram intersection.
+//    Every segment box is resized to one canonical window (window_cells x window_cells
+//    cells, anisotropically: every box size gets the same number of blocks), with a
+//    margin of cells around it in which the window slides, at a few box scales.
+//  - shape term: sum of Gaussian log-likelihood ratios (bag vs other segments) of
+//    log extents and height above the support plane, learned on generated scenes;
+//  - colour term: mean log-likelihood ratio of the segment's pixels in a coarse
+//    L*a*b* histogram (bag vs other segments), learned likewise;
+//  - a logistic combination of the terms and a threshold on it, learned on generated
+//    scenes, one per subset of terms (for the ablation).
+// The model (templates, background statistics, terms, weights, thresholds) is a JSON
+// file written by rgbd-train-detector.
+#include <Eigen/Core>
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "rgbd/hog_detector/hog.hpp"
+#include "rgbd/segmentation.hpp"
+
+namespace rgbd::whitened {
+
+/// Term bits (a subset selects one combiner of the model).
+enum Term : int { kHogTerm = 1, kShapeTerm = 2, kColourTerm = 4, kAllTerms = 7 };
+/// "hog,shape,colour" -> bits; throws std::invalid_argument naming a bad term or an empty set.
+int parseTerms(const std::string& list);
+std::string termsName(int terms);
+
+/// Stationary background statistics of HOG blocks: the mean block and the
+/// autocovariance Gamma(dx, dy) = sum_p (x_p - mu)(x_{p+(dx,dy)} - mu)^T / N over the pairs of
+/// every grid, N = all blocks (the biased estimator, so that every window covariance is
+/// positive semi-definite), for |dx|, |dy| <= max_offset (block steps).
+class BackgroundStats {
+ public:
+  explicit BackgroundStats(int max_offset = 6);
+  /// Adds every block and block pair of one grid (kept until finish()).
+  void accumulate(const hog::BlockGrid& grid);
+  /// Mean and autocovariances from the accumulated sums; throws std::runtime_error without data.
+  void finish();
+
+  int maxOffset() const { return max_offset_; }
+  const Eigen::VectorXd& mean() const { return mean_; }
+  /// Gamma(dx, dy) (36 x 36); Gamma(-d) = Gamma(d)^T.
+  Eigen::MatrixXd gamma(int dx, int dy) const;
+  /// The covariance of the descriptor of a window of wb x hb blocks (order: block row by, block
+  /// column bx, then the 36 values), entry block (i, j) = Gamma(pos_j - pos_i). wb, hb <= max_offset + 1.
+  Eigen::MatrixXd windowCovariance(int wb, int hb) const;
+  /// The mean descriptor of such a window (the mean block repeated).
+  Eigen::VectorXd windowMean(int wb, int hb) const;
+  int64_t blocks() const { return blocks_; }
+
+ private:
+  int index(int dx, int dy) const { return (dy + max_offset_) * (2 * max_offset_ + 1) + (dx + max_offset_); }
+  int max_offset_;
+  std::vector<Eigen::MatrixXd> sums_;   // sum of x_p x_{p+d}^T per offset
+  std::vector<hog::BlockGrid> grids_;
+  Eigen::VectorXd sum_;
+  int64_t blocks_ = 0;
+  Eigen::VectorXd mean_;
+  std::vector<Eigen::MatrixXd> gamma_;
+};
+
+/// The LDA template: solves (sigma + lambda I) w = mu_pos - mu_bg by Cholesky (LLT).
+Eigen::VectorXd ldaTemplate(const Eigen::MatrixXd& sigma, const Eigen::VectorXd& mu_pos, const Eigen::VectorXd& mu_bg,
+                            double lambda);
+
+struct Template {
+  std::string name;       ///< where it came from (photo path, or generated cluster)
+  Eigen::VectorXf w;      ///< window descriptor weights
+  float offset = 0.0f;    ///< w . mu_bg
+  float norm = 1.0f;      ///< sqrt(w . (mu_pos - mu_bg)): the score of the positive mean
+  int examples = 1;       ///< positives averaged into mu_pos
+};
+
+/// One 1-D Gaussian log-likelihood ratio: log N(x; pos) - log N(x; neg), clamped to +-clamp.
+struct GaussianRatio {
+  std::string feature;
+  double pos_mean = 0, pos_sd = 1, neg_mean = 0, neg_sd = 1;
+  double clamp = 5.0;
+  double operator()(double x) const;
+};
+
+/// Shape features of a segment, in GaussianRatio order: log extent 0, 1, 2 (metres),
+/// support height (metres; NaN when the segmenter found no plane).
+std::array<double, 4> shapeFeatures(const Segment& s);
+inline const char* const kShapeFeatureNames[4] = {"log_extent0_m", "log_extent1_m", "log_extent2_m",
+                                                   "support_height_m"};
+
+/// Colour bins of an 8-bit L*a*b* pixel (OpenCV's scaling: L*255/100, a+128, b+128).
+inline constexpr int kColourBinsL = 4, kColourBinsA = 6, kColourBinsB = 6;
+inline constexpr int kColourBins = kColourBinsL * kColourBinsA * kColourBinsB;
+int colourBin(const cv::Vec3b& lab8);
+
+/// Logistic combination of the terms in `terms` (bits): p = 1 / (1 + exp(-(bias + sum weight_k term_k))).
+struct Combiner {
+  int terms = kAllTerms;
+  std::array<double, 3> weights{0, 0, 0};  ///< hog, shape, colour (0 for terms outside the subset)
+  double bias = 0;
+  double threshold = 0.5;                   ///< on p: hypotheses below it are not reported
+  double train_recall = 0, train_fp_per_frame = 0;  ///< on the calibration frames
+  double probability(double hog, double shape, double colour) const;
+};
+
+struct Model {
+  int window_cells = 8;                 ///< canonical window: window_cells x window_cells cells of 8 px
+  int margin_cells = 1;                 ///< cells around the box in which the window slides
+  std::vector<double> box_scales{1.0, 1.25};  ///< the box spans window_cells * s cells
+  double lambda = 0;                    ///< regulariser added to Sigma's diagonal
+  Eigen::VectorXd background_mean;      ///< 36: mean HOG block of the background frames
+  Eigen::MatrixXd background_cov0;      ///< 36 x 36: Gamma(0, 0) (kept for inspection)
+  std::vector<Template> templates;
+  std::vector<GaussianRatio> shape;     ///< kShapeFeatureNames order
+  std::vector<double> colour_llr;       ///< kColourBins: log P(bin | bag) - log P(bin | other)
+  std::vector<Combiner> combiners;      ///< one per term subset
+  nlohmann::json training;              ///< how it was made (seeds, counts), for the record
+
+  int blocksPerSide() const { return window_cells - 1; }
+  int descriptorLength() const { return blocksPerSide() * blocksPerSide() * hog::kBlockLength; }
+  /// The combiner of a subset; throws std::invalid_argument when the model has none for it.
+  const Combiner& combiner(int terms) const;
+
+  nlohmann::json toJson() const;
+  /// Throws std::runtime_error "model 'FILE': reason" on a missing key or bad size.
+  static Model fromJson(const nlohmann::json& j, const std::string& file = "(json)");
+  void save(const std::string& path) const;
+  /// Throws std::runtime_error with a one-line reason naming the file.
+  static Model load(const std::string& path);
+};
+
+/// The canonical image of a box: the box resized to (window_cells * s) cells square plus
+/// margin_cells on each side (outside the frame: replicated border). Returns its HOG grid.
+hog::BlockGrid canonicalGrid(const hog::HogExtractor& extractor, const cv::Mat& color, const cv::Rect& box,
+                             int box_cells, int margin_cells);
+/// The descriptor of the window of `blocks` x `blocks` blocks at block (bx, by) (row-major blocks).
+Eigen::VectorXf windowVector(const hog::BlockGrid& grid, int bx, int by, int blocks);
+
+/// One segment's best window.
+struct SegmentScore {
+  int segment_id = 0;
+  float hog = -1e9f;      ///< best z over templates, positions and box scales
+  int prototype = -1;
+  float box_scale = 1.0f;
+  cv::Rect box;           ///< the window in frame pixels
+  float shape = 0, colour = 0;
+  float probability = 0;  ///< the combiner's output
+};
+
+/// Scores the segments of a frame with a model.
+class Scorer {
+ public:
+  Scorer(Model model, int terms = kAllTerms, int min_segment_side_px = 12);
+  const Model& model() const { return model_; }
+  const Combiner& combiner() const { return combiner_; }
+  int terms() const { return terms_; }
+  /// Every segment with a usable box (min side >= min_segment_side_px pixels after clipping).
+  std::vector<SegmentScore> score(const cv::Mat& color, const Segmentation& segmentation) const;
+  /// The best z of the templates for one box (the HOG term alone).
+  SegmentScore hogTerm(const cv::Mat& color, const cv::Rect& box) const;
+  /// Per segment id, the colour-bin histogram of its pixels (label image grid); used by training too.
+  static std::vector<std::vector<int>> colourHistograms(const cv::Mat& color, const Segmentation& segmentation);
+
+ private:
+  Model model_;
+  int terms_;
+  int min_side_;
+  Combiner combiner_;
+  hog::HogExtractor extractor_;
+};
+
+}  // namespace rgbd::whitened

@@ -1,0 +1,585 @@
+// rgbd-train-detector: learns the whitened-hog model (include/rgbd/hog_detector/whitened.hpp)
+// from the project's own generated scenes (rgbd_synth, in process) and optional photos:
+//  1. template frames (--template-seeds): background mean and stationary autocovariance of HOG
+//     blocks over the whole frames (unlabelled use: every pixel, bag or not), and the labelled
+//     bag boxes as positives, clustered (k-means) into --clusters templates; photos
+//     (--prototype) add one template each;
+//  2. calibration frames (--calib-seeds): the segmenter's segments of each frame, labelled
+//     by the ground-truth boxes, fit the shape and colour terms, a logistic combiner per
+//     subset of terms, and its threshold on each frame's best hypothesis.
+// Deterministic: the same options give the same file.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <numeric>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "rgbd/hog_detector/detector.hpp"
+#include "rgbd/hog_detector/prototype.hpp"
+#include "rgbd/hog_detector/whitened.hpp"
+#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/sequence_folder.hpp"
+#include "rgbd/synth/generator.hpp"
+
+namespace w = rgbd::whitened;
+
+namespace {
+
+struct SegmentSample {
+  int frame = 0;
+  bool positive = false, negative = false;  // for the terms; neither = ambiguous (partly a bag)
+  bool window_in_label = false;             // the Table 1 criterion for the hypothesis window
+  double hog = 0, shape = 0, colour = 0;
+  std::array<double, 4> shape_features{};
+  std::vector<int> hist;
+};
+
+struct FrameInfo {
+  bool labelled = false;
+};
+
+double iouOf(const cv::Rect& a, const cv::Rect& b) {
+  const double i = (a & b).area();
+  const double u = static_cast<double>(a.area()) + b.area() - i;
+  return u > 0 ? i / u : 0;
+}
+
+bool centreIn(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
+  const double cx = box.x + box.width * 0.5, cy = box.y + box.height * 0.5;
+  for (const cv::Rect& l : labels)
+    if (cx >= l.x && cx < l.x + l.width && cy >= l.y && cy < l.y + l.height) return true;
+  return false;
+}
+
+w::GaussianRatio fitRatio(const std::string& name, const std::vector<double>& pos, const std::vector<double>& neg) {
+  auto stats = [](const std::vector<double>& v, double& mean, double& sd) {
+    std::vector<double> f;
+    for (double x : v)
+      if (std::isfinite(x)) f.push_back(x);
+    if (f.size() < 2) {
+      mean = 0;
+      sd = 1;
+      return;
+    }
+    mean = std::accumulate(f.begin(), f.end(), 0.0) / f.size();
+    double ss = 0;
+    for (double x : f) ss += (x - mean) * (x - mean);
+    sd = std::max(std::sqrt(ss / (f.size() - 1)), 0.05);  // floor: a feature never becomes a hard gate
+  };
+  w::GaussianRatio r;
+  r.feature = name;
+  stats(pos, r.pos_mean, r.pos_sd);
+  stats(neg, r.neg_mean, r.neg_sd);
+  r.clamp = 5.0;
+  return r;
+}
+
+// Weighted logistic regression by Newton's method (ridge 1e-2 on the weights); classes
+// weighted to equal total weight so the few positives count as much as the many negatives.
+void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta) {
+  const int n = static_cast<int>(x.rows()), d = static_cast<int>(x.cols());
+  Eigen::MatrixXd a(n, d + 1);
+  a << Eigen::VectorXd::Ones(n), x;
+  const double npos = y.sum(), nneg = n - npos;
+  Eigen::VectorXd cw(n);
+  for (int i = 0; i < n; ++i) cw[i] = y[i] > 0.5 ? n / (2 * std::max(npos, 1.0)) : n / (2 * std::max(nneg, 1.0));
+  beta = Eigen::VectorXd::Zero(d + 1);
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::VectorXd p = ((-(a * beta)).array().exp() + 1.0).inverse().matrix();
+    const Eigen::VectorXd g = a.transpose() * (cw.array() * (p - y).array()).matrix();
+    Eigen::VectorXd wdiag = cw.array() * p.array() * (1 - p.array());
+    Eigen::MatrixXd h = a.transpose() * wdiag.asDiagonal() * a;
+    Eigen::VectorXd ridge = Eigen::VectorXd::Constant(d + 1, 1e-2);
+    ridge[0] = 1e-6;
+    h.diagonal() += ridge;
+    const Eigen::VectorXd step = h.ldlt().solve(g + (ridge.array() * beta.array()).matrix());
+    beta -= step;
+    if (step.norm() < 1e-9) break;
+  }
+}
+
+std::vector<int> parseInts(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string t;
+  while (std::getline(ss, t, ',')) {
+    if (t.empty()) continue;
+    out.push_back(std::stoi(t));
+  }
+  return out;
+}
+
+// The whitened-hog detector as hog-detector runs it (HogDetector, NMS, threshold) on sequence folders.
+int evaluate(const std::string& model_path, const std::string& terms, double threshold,
+             const std::vector<std::string>& dirs, const rgbd::FrameSegmenterParams& segmenter_params, int min_side) {
+  if (dirs.empty()) throw std::invalid_argument("--evaluate needs sequence folders");
+  rgbd::DetectorParams params;
+  params.methods = {rgbd::DetectionMethod::kWhitenedHog};
+  params.whitened_model = model_path;
+  params.whitened_terms = w::parseTerms(terms);
+  params.whitened_threshold = threshold;
+  params.whitened_min_side_px = min_side;
+  rgbd::HogDetector detector(params);
+  rgbd::FrameSegmenter segmenter(segmenter_params);
+  int all_labelled = 0, all_correct = 0, all_bagless = 0, all_fp_bagless = 0, all_fp = 0, all_frames = 0;
+  double cpu_ms = 0;
+  std::cout << "| sequence | labelled frames | found | frames without a bag | false positives there | false "
+               "positives, all frames |\n|---|---|---|---|---|---|\n";
+  for (const std::string& dir : dirs) {
+    const rgbd::SequenceFolder seq = rgbd::SequenceFolder::open(dir);
+    int labelled = 0, correct = 0, bagless = 0, fp_bagless = 0, fp = 0;
+    for (size_t i = 0; i < seq.size(); ++i) {
+      rgbd::RgbdFrame frame = seq.load(i);
+      frame.seq = static_cast<int64_t>(i);
+      const rgbd::Segmentation seg = segmenter.compute(frame);
+      const auto c0 = std::clock();
+      const rgbd::DetectionList list = detector.detect(frame, seg);
+      cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      std::vector<cv::Rect> labels;
+      for (const auto& l : seq.labels(i)) labels.push_back(l.box);
+      labels.empty() ? ++bagless : ++labelled;
+      for (const rgbd::Detection& d : list.detections)
+        if (!centreIn(d.box, labels)) ++fp;  // every reported hypothesis outside the labels
+      if (list.best < 0) continue;
+      const bool ok = centreIn(list.detections[list.best].box, labels);
+      if (!labels.empty() && ok) ++correct;
+      if (labels.empty()) ++fp_bagless;
+    }
+    std::printf("| %s | %d | %.2f | %d | %.2f | %.2f |\n", seq.name().c_str(), labelled,
+                labelled ? static_cast<double>(correct) / labelled : 0.0, bagless,
+                bagless ? static_cast<double>(fp_bagless) / bagless : 0.0,
+                seq.size() ? static_cast<double>(fp) / seq.size() : 0.0);
+    all_labelled += labelled;
+    all_correct += correct;
+    all_bagless += bagless;
+    all_fp_bagless += fp_bagless;
+    all_fp += fp;
+    all_frames += static_cast<int>(seq.size());
+  }
+  std::printf("| all | %d | %.3f | %d | %.3f | %.3f |\n", all_labelled,
+              all_labelled ? static_cast<double>(all_correct) / all_labelled : 0.0, all_bagless,
+              all_bagless ? static_cast<double>(all_fp_bagless) / all_bagless : 0.0,
+              all_frames ? static_cast<double>(all_fp) / all_frames : 0.0);
+  std::printf("whitened-hog (%s, threshold %.3f): %.2f ms CPU per frame (detection only, %d frames)\n", terms.c_str(),
+              detector.whitenedThreshold(), all_frames ? cpu_ms / all_frames : 0.0, all_frames);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbd-train-detector: learns the whitened-hog model (LDA templates, background HOG statistics, shape "
+               "and colour terms, combiner weights and thresholds) from generated scenes and optional photos; writes "
+               "a JSON model file for hog-detector --model / rgbd-eval --model"};
+  std::string out, template_seeds = "11,12", calib_seeds = "21,22,23", presets_arg;
+  std::vector<std::string> photos, background_dirs;
+  int frames = 8, clusters = 6, background_every = 8, window_cells = 8, margin_cells = 1, min_label_side = 16;
+  int min_segment_side = 12;
+  bool generated_templates = true;
+  double lambda_factor = 0.01, fp_weight = 2.0;
+  std::vector<double> box_scales{1.0, 1.25};
+  app.add_option("--out", out, "Model file to write (JSON); required unless --evaluate");
+  app.add_option("--template-seeds", template_seeds,
+                 "rgbd-synth seeds of the frames for background statistics and templates (the evaluation suite uses "
+                 "seed 1)")
+      ->capture_default_str();
+  app.add_option("--calib-seeds", calib_seeds, "Seeds of the frames that fit the terms, weights and thresholds")
+      ->capture_default_str();
+  app.add_option("--frames", frames, "Frames per preset and seed")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--presets", presets_arg, "Comma-separated preset names (default: all 13 of rgbd-synth --list)");
+  app.add_option("--prototype", photos, "A photo of an object (whole image = the object); one template each")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--generated-templates,!--no-generated-templates", generated_templates,
+               "Templates from the bags of the template frames (k-means of their HOG)")
+      ->capture_default_str();
+  app.add_option("--clusters", clusters, "Generated templates (k-means clusters of the bag boxes)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--background", background_dirs,
+                 "Also accumulate background statistics over the frames of this sequence folder (unlabelled use)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--background-every", background_every,
+                 "Background statistics from every N-th template frame (the autocovariance costs ~0.3 s per frame)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--window-cells", window_cells, "Canonical window side in 8-px cells")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 12));
+  app.add_option("--margin-cells", margin_cells, "Cells around a segment box in which the window slides")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4));
+  app.add_option("--box-scales", box_scales, "Box sizes searched, in windows (1 = the box is the window)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--lambda", lambda_factor, "Regulariser: lambda = this x the mean variance of a HOG value")
+      ->capture_default_str();
+  app.add_option("--fp-weight", fp_weight,
+                 "Threshold choice maximises correct frames - this x false positives on the calibration frames")
+      ->capture_default_str();
+  app.add_option("--min-label-side", min_label_side, "Bag boxes thinner than this (pixels) are not positives")
+      ->capture_default_str();
+  app.add_option("--whitened-min-side", min_segment_side, "As hog-detector's: thinner segment boxes are not scored")
+      ->capture_default_str();
+  rgbd::FrameSegmenterOptions segmenter_options;
+  rgbd::addFrameSegmenterOptions(app, segmenter_options);
+  std::string evaluate_model, evaluate_terms = "hog,shape,colour";
+  std::vector<std::string> evaluate_dirs;
+  double evaluate_threshold = -1;
+  app.add_option("--evaluate", evaluate_model,
+                 "Instead of training: run this model on the sequence folders given after it and print, per folder, "
+                 "the fraction of labelled frames found and the false positives per frame without a bag")
+      ->check(CLI::ExistingFile);
+  app.add_option("--evaluate-terms", evaluate_terms, "--evaluate: terms (as hog-detector --whitened-terms)")
+      ->capture_default_str();
+  app.add_option("--evaluate-threshold", evaluate_threshold, "--evaluate: threshold (< 0 = the model's)")
+      ->capture_default_str();
+  app.add_option("sequences", evaluate_dirs, "--evaluate: sequence folders (labels.csv; a frame without a label has "
+                                             "no bag)")
+      ->check(CLI::ExistingDirectory);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (std::getenv("RGBD_TRAIN_DEBUG")) spdlog::set_level(spdlog::level::debug);
+  if (!evaluate_model.empty()) {
+    try {
+      return evaluate(evaluate_model, evaluate_terms, evaluate_threshold, evaluate_dirs, segmenter_options.load(),
+                      min_segment_side);
+    } catch (const std::exception& e) {
+      std::cerr << "rgbd-train-detector: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (out.empty()) {
+    std::cerr << "rgbd-train-detector: give --out FILE (or --evaluate MODEL SEQ...)\n";
+    return 2;
+  }
+  try {
+    const auto t_start = std::clock();
+    std::vector<std::string> presets;
+    if (presets_arg.empty()) {
+      presets = rgbd::synth::presetNames();
+    } else {
+      std::stringstream ss(presets_arg);
+      std::string t;
+      while (std::getline(ss, t, ','))
+        if (!t.empty()) presets.push_back(t);
+    }
+    for (const std::string& p : presets) rgbd::synth::preset(p);  // throws naming the valid ones
+    const std::vector<int> tseeds = parseInts(template_seeds), cseeds = parseInts(calib_seeds);
+    if (tseeds.empty() || cseeds.empty()) throw std::invalid_argument("give at least one template and one calib seed");
+    if (!generated_templates && photos.empty())
+      throw std::invalid_argument("no templates: give --prototype or leave --generated-templates on");
+
+    w::Model model;
+    model.window_cells = window_cells;
+    model.margin_cells = margin_cells;
+    model.box_scales = box_scales;
+    const int blocks = model.blocksPerSide();
+    const rgbd::hog::HogExtractor extractor;
+
+    // ---- 1. background statistics and positives
+    w::BackgroundStats bg(blocks - 1);
+    std::vector<Eigen::VectorXf> positives;
+    std::vector<double> pos_aspect, pos_light;
+    int template_frames = 0, background_frames = 0;
+    auto addBackground = [&](const cv::Mat& color) {
+      bg.accumulate(extractor.compute(color));
+      cv::Mat half;
+      cv::resize(color, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);  // coarser: larger objects' statistics
+      bg.accumulate(extractor.compute(half));
+      ++background_frames;
+    };
+    for (int seed : tseeds)
+      for (const std::string& name : presets) {
+        rgbd::synth::SequenceSpec spec = rgbd::synth::preset(name);
+        spec.frames = frames;
+        const rgbd::synth::SequenceGenerator gen(spec, static_cast<uint64_t>(seed));
+        for (int i = 0; i < gen.size(); ++i) {
+          const rgbd::synth::SynthFrame f = gen.render(i);
+          if (template_frames++ % background_every == 0) addBackground(f.frame.color);
+          for (const auto& l : f.labels) {
+            if (std::min(l.box.width, l.box.height) < min_label_side) continue;
+            const auto grid = w::canonicalGrid(extractor, f.frame.color, l.box, window_cells, margin_cells);
+            if (grid.empty()) continue;
+            positives.push_back(w::windowVector(grid, margin_cells, margin_cells, blocks));
+            pos_aspect.push_back(static_cast<double>(l.box.width) / l.box.height);
+            cv::Mat lab;
+            cv::cvtColor(f.frame.color(l.box), lab, cv::COLOR_RGB2Lab);
+            pos_light.push_back(cv::mean(lab)[0] * 100.0 / 255.0);
+          }
+        }
+      }
+    for (const std::string& dir : background_dirs) {
+      const rgbd::SequenceFolder seq = rgbd::SequenceFolder::open(dir);
+      for (size_t i = 0; i < seq.size(); ++i) addBackground(seq.load(i).color);
+    }
+    bg.finish();
+    spdlog::info("background: {} frames ({} blocks); {} bag boxes from {} template frames", background_frames,
+                 bg.blocks(), positives.size(), template_frames);
+    const Eigen::MatrixXd sigma = bg.windowCovariance(blocks, blocks);
+    const Eigen::VectorXd mu_bg = bg.windowMean(blocks, blocks);
+    // The stationary construction need not be positive definite from finite frames: the
+    // regulariser doubles until it is (logged).
+    model.lambda = lambda_factor * bg.gamma(0, 0).diagonal().mean();
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    for (int attempt = 0;; ++attempt) {
+      Eigen::MatrixXd reg = sigma;
+      reg.diagonal().array() += model.lambda;
+      llt.compute(reg);
+      if (llt.info() == Eigen::Success) break;
+      if (attempt == 20) throw std::runtime_error("background covariance not positive definite");
+      model.lambda *= 2;
+      spdlog::info("covariance not positive definite; lambda raised to {:.3g}", model.lambda);
+    }
+    {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(sigma, Eigen::EigenvaluesOnly);
+      spdlog::info("window covariance {}x{}: eigenvalues {:.3g} .. {:.3g}, lambda {:.3g}", sigma.rows(), sigma.cols(),
+                   es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), model.lambda);
+    }
+    model.background_mean = bg.mean();
+    model.background_cov0 = bg.gamma(0, 0);
+    auto addTemplate = [&](const std::string& name, const Eigen::VectorXd& mu_pos, int examples) {
+      const Eigen::VectorXd wv = llt.solve(mu_pos - mu_bg);
+      w::Template t;
+      t.name = name;
+      t.w = wv.cast<float>();
+      t.offset = static_cast<float>(wv.dot(mu_bg));
+      t.norm = static_cast<float>(std::sqrt(std::max(wv.dot(mu_pos - mu_bg), 1e-12)));
+      t.examples = examples;
+      model.templates.push_back(std::move(t));
+    };
+    if (generated_templates) {
+      if (positives.size() < static_cast<size_t>(clusters))
+        throw std::runtime_error("only " + std::to_string(positives.size()) + " bag boxes for " +
+                                 std::to_string(clusters) + " clusters: more --frames or --template-seeds");
+      cv::Mat data(static_cast<int>(positives.size()), static_cast<int>(positives[0].size()), CV_32F);
+      for (int r = 0; r < data.rows; ++r)
+        std::copy(positives[r].data(), positives[r].data() + positives[r].size(), data.ptr<float>(r));
+      cv::Mat labels, centres;
+      cv::setRNGSeed(12345);  // deterministic k-means++ seeding
+      cv::kmeans(data, clusters, labels, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-4),
+                 3, cv::KMEANS_PP_CENTERS, centres);
+      for (int k = 0; k < clusters; ++k) {
+        int n = 0;
+        double aspect = 0, light = 0;
+        for (int r = 0; r < data.rows; ++r)
+          if (labels.at<int>(r) == k) {
+            ++n;
+            aspect += pos_aspect[r];
+            light += pos_light[r];
+          }
+        if (n == 0) continue;
+        Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXf>(centres.ptr<float>(k), centres.cols).cast<double>();
+        char name[96];
+        std::snprintf(name, sizeof name, "generated-%d: %d bags, box w/h %.2f, L* %.0f", k, n, aspect / n, light / n);
+        addTemplate(name, mu, n);
+      }
+    }
+    for (const std::string& path : photos) {
+      const rgbd::Prototype p = rgbd::loadPrototype(path);
+      const auto grid = w::canonicalGrid(extractor, p.image, cv::Rect(0, 0, p.image.cols, p.image.rows), window_cells,
+                                         margin_cells);
+      addTemplate("photo: " + path, w::windowVector(grid, margin_cells, margin_cells, blocks).cast<double>(), 1);
+    }
+    for (const auto& t : model.templates) spdlog::info("template {} (norm {:.2f})", t.name, t.norm);
+
+    // ---- 2. calibration: terms, combiners, thresholds
+    model.shape.assign(4, w::GaussianRatio{});
+    model.colour_llr.assign(w::kColourBins, 0.0);
+    model.combiners = {w::Combiner{w::kHogTerm, {1, 0, 0}, 0, 0}};
+    const w::Scorer hog_only(model, w::kHogTerm, min_segment_side);
+    rgbd::FrameSegmenter segmenter(segmenter_options.load());
+    std::vector<SegmentSample> samples;
+    std::vector<FrameInfo> frame_info;
+    for (int seed : cseeds)
+      for (const std::string& name : presets) {
+        rgbd::synth::SequenceSpec spec = rgbd::synth::preset(name);
+        spec.frames = frames;
+        const rgbd::synth::SequenceGenerator gen(spec, static_cast<uint64_t>(seed));
+        for (int i = 0; i < gen.size(); ++i) {
+          rgbd::synth::SynthFrame f = gen.render(i);
+          f.frame.seq = static_cast<int64_t>(frame_info.size());
+          const rgbd::Segmentation seg = segmenter.compute(f.frame);
+          std::vector<cv::Rect> labels;
+          for (const auto& l : f.labels) labels.push_back(l.box);
+          const int fi = static_cast<int>(frame_info.size());
+          frame_info.push_back({!labels.empty()});
+          const auto hists = w::Scorer::colourHistograms(f.frame.color, seg);
+          if (spdlog::should_log(spdlog::level::debug)) {
+            for (const rgbd::Segment& sg : seg.segments)
+              for (const cv::Rect& l : labels)
+                if (iouOf(sg.bbox, l) > 0.05)
+                  spdlog::debug("{} frame {}: label {}x{}+{}+{} segment {} box {}x{}+{}+{} iou {:.2f} points {}", name, i,
+                                l.width, l.height, l.x, l.y, sg.id, sg.bbox.width, sg.bbox.height, sg.bbox.x,
+                                sg.bbox.y, iouOf(sg.bbox, l), sg.num_points);
+          }
+          const auto scores = hog_only.score(f.frame.color, seg);
+          for (const w::SegmentScore& s : scores) {
+            size_t k = 0;
+            while (seg.segments[k].id != s.segment_id) ++k;
+            const rgbd::Segment& sg = seg.segments[k];
+            SegmentSample smp;
+            smp.frame = fi;
+            smp.hog = s.hog;
+            smp.window_in_label = centreIn(s.box, labels);
+            double best_iou = 0;
+            for (const cv::Rect& l : labels) best_iou = std::max(best_iou, iouOf(sg.bbox, l));
+            smp.positive = centreIn(sg.bbox, labels) && best_iou >= 0.3;
+            smp.negative = !centreIn(sg.bbox, labels) && best_iou < 0.1;
+            smp.shape_features = w::shapeFeatures(sg);
+            smp.hist = hists[k];
+            samples.push_back(std::move(smp));
+          }
+        }
+      }
+    const int bagless = static_cast<int>(std::count_if(frame_info.begin(), frame_info.end(),
+                                                       [](const FrameInfo& f) { return !f.labelled; }));
+    const int labelled = static_cast<int>(frame_info.size()) - bagless;
+    int npos = 0, nneg = 0;
+    for (const auto& s : samples) {
+      npos += s.positive;
+      nneg += s.negative;
+    }
+    spdlog::info("calibration: {} frames ({} without a bag), {} segments: {} bag, {} other", frame_info.size(), bagless,
+                 samples.size(), npos, nneg);
+    if (npos < 5 || nneg < 5) throw std::runtime_error("too few bag or other segments to calibrate on");
+
+    // Shape: Gaussian ratios per feature.
+    for (int k = 0; k < 4; ++k) {
+      std::vector<double> p, n;
+      for (const auto& s : samples) {
+        if (s.positive) p.push_back(s.shape_features[k]);
+        if (s.negative) n.push_back(s.shape_features[k]);
+      }
+      model.shape[k] = fitRatio(w::kShapeFeatureNames[k], p, n);
+    }
+    // Colour: smoothed bin frequencies of bag and other segment pixels.
+    std::vector<double> hp(w::kColourBins, 1.0), hn(w::kColourBins, 1.0);
+    for (const auto& s : samples)
+      for (int b = 0; b < w::kColourBins; ++b) {
+        if (s.positive) hp[b] += s.hist[b];
+        if (s.negative) hn[b] += s.hist[b];
+      }
+    const double sp = std::accumulate(hp.begin(), hp.end(), 0.0), sn = std::accumulate(hn.begin(), hn.end(), 0.0);
+    for (int b = 0; b < w::kColourBins; ++b) model.colour_llr[b] = std::log((hp[b] / sp) / (hn[b] / sn));
+    for (auto& s : samples) {
+      s.shape = 0;
+      for (int k = 0; k < 4; ++k) s.shape += model.shape[k](s.shape_features[k]);
+      double sum = 0;
+      int n = 0;
+      for (int b = 0; b < w::kColourBins; ++b) {
+        sum += s.hist[b] * model.colour_llr[b];
+        n += s.hist[b];
+      }
+      s.colour = n > 0 ? sum / n : 0;
+    }
+
+    // Combiners: one logistic regression and threshold per subset of terms.
+    nlohmann::json subsets = nlohmann::json::array();
+    model.combiners.clear();
+    for (int terms = 1; terms <= w::kAllTerms; ++terms) {
+      std::vector<int> cols;
+      for (int k = 0; k < 3; ++k)
+        if (terms & (1 << k)) cols.push_back(k);
+      std::vector<const SegmentSample*> train;
+      for (const auto& s : samples)
+        if (s.positive || s.negative) train.push_back(&s);
+      Eigen::MatrixXd x(train.size(), cols.size());
+      Eigen::VectorXd y(train.size());
+      for (size_t i = 0; i < train.size(); ++i) {
+        const double v[3] = {train[i]->hog, train[i]->shape, train[i]->colour};
+        for (size_t c = 0; c < cols.size(); ++c) x(i, c) = v[cols[c]];
+        y[i] = train[i]->positive ? 1 : 0;
+      }
+      Eigen::VectorXd beta;
+      fitLogistic(x, y, beta);
+      w::Combiner cb;
+      cb.terms = terms;
+      cb.bias = beta[0];
+      for (size_t c = 0; c < cols.size(); ++c) cb.weights[cols[c]] = beta[c + 1];
+      // Each frame's best hypothesis (what Table 1 scores); the threshold keeps the most
+      // correct frames minus fp_weight x false positives.
+      std::vector<double> best(frame_info.size(), -1);
+      std::vector<bool> best_ok(frame_info.size(), false);
+      for (const auto& s : samples) {
+        const double p = cb.probability(s.hog, s.shape, s.colour);
+        if (p > best[s.frame]) {
+          best[s.frame] = p;
+          best_ok[s.frame] = s.window_in_label;
+        }
+      }
+      std::vector<double> cand;
+      for (double b : best)
+        if (b >= 0) cand.push_back(b);
+      cand.push_back(1.0 + 1e-9);
+      std::sort(cand.begin(), cand.end());
+      double best_j = -1e18, best_t = 1.0;
+      int best_correct = 0, best_fp = 0, best_fp_bagless = 0;
+      for (size_t c = 0; c < cand.size(); ++c) {
+        int correct = 0, fp = 0, fp_bagless = 0;
+        for (size_t f = 0; f < frame_info.size(); ++f) {
+          if (best[f] < cand[c]) continue;
+          if (frame_info[f].labelled && best_ok[f]) ++correct;
+          else {
+            ++fp;
+            if (!frame_info[f].labelled) ++fp_bagless;
+          }
+        }
+        const double j = correct - fp_weight * fp;
+        if (j > best_j) {  // ascending candidates: ties keep the lower threshold (more recall)
+          best_j = j;
+          // Halfway to the next lower frame score, a margin for unseen frames.
+          best_t = c > 0 ? 0.5 * (cand[c] + cand[c - 1]) : cand[c] * 0.5;
+          best_correct = correct;
+          best_fp = fp;
+          best_fp_bagless = fp_bagless;
+        }
+      }
+      cb.threshold = best_t;
+      cb.train_recall = labelled > 0 ? static_cast<double>(best_correct) / labelled : 0;
+      cb.train_fp_per_frame = bagless > 0 ? static_cast<double>(best_fp_bagless) / bagless : 0;
+      model.combiners.push_back(cb);
+      subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best_correct}, {"false_positives", best_fp},
+                         {"false_positives_bagless", best_fp_bagless}});
+      spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} bias {:.3f}; threshold {:.3f}: {}/{} "
+                   "frames correct, {} false positives ({} in {} frames without a bag)",
+                   w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.bias, cb.threshold,
+                   best_correct, labelled, best_fp, best_fp_bagless, bagless);
+    }
+    model.training = {{"tool", "rgbd-train-detector"},
+                      {"template_seeds", tseeds},
+                      {"calib_seeds", cseeds},
+                      {"frames_per_preset", frames},
+                      {"presets", presets},
+                      {"photos", photos},
+                      {"background_dirs", background_dirs},
+                      {"background_frames", background_frames},
+                      {"positives", positives.size()},
+                      {"calib_frames", frame_info.size()},
+                      {"calib_frames_without_bag", bagless},
+                      {"calib_bag_segments", npos},
+                      {"calib_other_segments", nneg},
+                      {"fp_weight", fp_weight},
+                      {"subsets", subsets},
+                      {"segmenter_mode", segmenter_options.mode}};
+    model.save(out);
+    spdlog::info("wrote {} ({} templates) in {:.1f} s CPU", out, model.templates.size(),
+                 static_cast<double>(std::clock() - t_start) / CLOCKS_PER_SEC);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-train-detector: " << e.what() << "\n";
+    return 1;
+  }
+}

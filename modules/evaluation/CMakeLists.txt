@@ -10,7 +10,7 @@ if(RGBD_MODULES AND NOT "hog-detector" IN_LIST RGBD_MODULES)
   return()
 endif()
 
-add_library(rgbd_evaluation src/table1.cpp)
+add_library(rgbd_evaluation src/table1.cpp src/report.cpp)
 target_include_directories(rgbd_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_evaluation PUBLIC rgbd_core rgbd_hog_detector nlohmann_json::nlohmann_json)
 

@@ -72,3 +72,86 @@ TEST(Evaluation, Table1FractionsPerMethodAndSequence) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Evaluation, VocMatchingNeedsIouAndClaimsEachBoxOnce) {
+  const std::vector<cv::Rect> labels{{100, 100, 100, 100}, {400, 100, 50, 50}};
+  std::vector<rgbd::Detection> hyp{det(DetectionMethod::kMultiScale, 0.5f, {110, 110, 100, 100}),   // IoU 0.68: true
+                                   det(DetectionMethod::kMultiScale, 0.9f, {100, 100, 100, 100}),   // exact: true, first
+                                   det(DetectionMethod::kMultiScale, 0.7f, {400, 100, 50, 100}),    // IoU 0.5: true
+                                   det(DetectionMethod::kMultiScale, 0.8f, {140, 140, 20, 20})};    // centre in, IoU 0.04
+  const auto m = rgbd::matchVoc(hyp, labels, 0.5);
+  ASSERT_EQ(m.size(), 4u);
+  // Best first: 0.9 claims box 0; 0.8 is too small; 0.7 claims box 1 at IoU exactly 0.5; 0.5 finds box 0 taken.
+  EXPECT_EQ(m[0], std::make_pair(0.9f, true));
+  EXPECT_EQ(m[1], std::make_pair(0.8f, false));
+  EXPECT_EQ(m[2], std::make_pair(0.7f, true));
+  EXPECT_EQ(m[3], std::make_pair(0.5f, false));
+  EXPECT_TRUE(rgbd::matchVoc(hyp, {}, 0.5)[0].second == false);
+}
+
+TEST(Evaluation, PrecisionRecallCurve) {
+  const rgbd::PrCurve c = rgbd::precisionRecall({{0.2f, true}, {0.9f, true}, {0.5f, false}}, 4);
+  EXPECT_EQ(c.score, (std::vector<float>{0.9f, 0.5f, 0.2f}));
+  EXPECT_EQ(c.recall, (std::vector<double>{0.25, 0.25, 0.5}));
+  EXPECT_EQ(c.precision, (std::vector<double>{1.0, 0.5, 2.0 / 3.0}));
+  EXPECT_NEAR(rgbd::averagePrecision(c), 0.25 + 0.25 * 2.0 / 3.0, 1e-12);
+}
+
+TEST(Evaluation, VocApPooledAndNegativeFramesCountAsFalse) {
+  rgbd::Table1Builder b({DetectionMethod::kMultiScale, DetectionMethod::kImageOnly});
+  const std::vector<cv::Rect> bag{{100, 100, 100, 100}};
+  b.beginSequence("a", /*negatives_known=*/true);
+  rgbd::DetectionList hit;
+  hit.detections.push_back(det(DetectionMethod::kMultiScale, 0.6f, {105, 100, 100, 100}));
+  b.addFrame(hit, bag);
+  rgbd::DetectionList fp;  // a frame without a bag: its hypothesis is false, better scored than the hit
+  fp.detections.push_back(det(DetectionMethod::kMultiScale, 0.9f, {300, 300, 50, 50}));
+  b.addFrame(fp, {});
+  b.beginSequence("b");  // no labels.csv: the frame without boxes is not scored
+  b.addFrame(fp, {});
+  b.addFrame(hit, bag);
+  const rgbd::Table1 t = b.table();
+  EXPECT_EQ(t.voc_positives, 2);
+  EXPECT_DOUBLE_EQ(t.voc_ap.at("multi-scale").at("a"), 0.5);  // precision 1/2 at recall 1
+  EXPECT_DOUBLE_EQ(t.voc_ap.at("multi-scale").at("b"), 1.0);
+  // Pooled: 0.9 F, 0.6 T, 0.6 T -> recall 1 at precision 2/3.
+  EXPECT_NEAR(t.voc_ap_all.at("multi-scale"), 2.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(t.voc_ap_all.at("image-only"), 0.0);
+  EXPECT_EQ(t.labelled_frames.at("a"), 1);  // the fractions still count labelled frames only
+  EXPECT_DOUBLE_EQ(t.fraction.at("multi-scale").at("a"), 1.0);
+  EXPECT_DOUBLE_EQ(t.meanFraction("multi-scale"), 1.0);
+  const nlohmann::json j = t.toJson();
+  EXPECT_DOUBLE_EQ(j["voc"]["iou"].get<double>(), 0.5);
+  EXPECT_NEAR(j["voc"]["ap_all"]["multi-scale"].get<double>(), 2.0 / 3.0, 1e-12);
+  // The curve keeps the points where recall grows: (0.5, 0.5), (1, 2/3).
+  EXPECT_EQ(j["voc"]["pr"]["multi-scale"]["recall"], nlohmann::json::array({0.5, 1.0}));
+  EXPECT_EQ(j["voc"]["pr"]["multi-scale"]["hypotheses"].get<int>(), 3);
+}
+
+TEST(Evaluation, RowsOfAnotherModeAndCsv) {
+  rgbd::Table1Builder fast({DetectionMethod::kMultiScale}), paper({DetectionMethod::kMultiScale});
+  const std::vector<cv::Rect> bag{{100, 100, 100, 100}};
+  rgbd::DetectionList hit;
+  hit.detections.push_back(det(DetectionMethod::kMultiScale, 0.6f, {100, 100, 100, 100}));
+  fast.beginSequence("s");
+  fast.addFrame(hit, bag);
+  paper.beginSequence("s");
+  paper.addFrame(rgbd::DetectionList{}, bag);
+  rgbd::Table1 t = fast.table();
+  t.mode["multi-scale"] = "fast";
+  rgbd::Table1 p = paper.table();
+  p.mode["multi-scale"] = "paper";
+  t.addRows(p, " (paper)");
+  EXPECT_EQ(t.methods, (std::vector<std::string>{"multi-scale", "multi-scale (paper)"}));
+  EXPECT_DOUBLE_EQ(t.fraction.at("multi-scale (paper)").at("s"), 0.0);
+  EXPECT_EQ(t.toJson()["modes"]["multi-scale (paper)"], "paper");
+  EXPECT_THROW(t.addRows(p, " (paper)"), std::invalid_argument);
+  const std::string csv = t.toCsv();
+  EXPECT_NE(csv.find("method,mode,sequence,labelled_frames,frames,fraction,ap_centre,ap_voc\n"), std::string::npos);
+  EXPECT_NE(csv.find("multi-scale,fast,s,1,1,1,1,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("multi-scale (paper),paper,s,1,1,0,0,0\n"), std::string::npos) << csv;
+}
+
+}  // namespace

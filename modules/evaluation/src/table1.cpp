@@ -15,6 +15,22 @@ bool inside(const cv::Point2f& c, const cv::Rect& r) {
   return c.x >= r.x && c.x < r.x + r.width && c.y >= r.y && c.y < r.y + r.height;
 }
 cv::Point2f centreOf(const cv::Rect& b) { return {b.x + b.width * 0.5f, b.y + b.height * 0.5f}; }
+
+std::vector<const Detection*> ofMethodBestFirst(const DetectionList& list, DetectionMethod m) {
+  std::vector<const Detection*> hyp;
+  for (const Detection& d : list.detections)
+    if (d.method == m) hyp.push_back(&d);
+  std::stable_sort(hyp.begin(), hyp.end(), [](const Detection* a, const Detection* b) { return a->score > b->score; });
+  return hyp;
+}
+
+// CSV fields with a comma or quote are quoted (row names are free text).
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
 }  // namespace
 
 bool centreInside(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
@@ -22,31 +38,66 @@ bool centreInside(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
   return std::any_of(labels.begin(), labels.end(), [&](const cv::Rect& r) { return inside(c, r); });
 }
 
-double averagePrecision(std::vector<std::pair<float, bool>> scored, int total_positives) {
-  if (total_positives <= 0) return 0.0;
+PrCurve precisionRecall(std::vector<std::pair<float, bool>> scored, int total_positives) {
   std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<double> precision, recall;
+  PrCurve c;
   int tp = 0;
   for (size_t i = 0; i < scored.size(); ++i) {
     tp += scored[i].second ? 1 : 0;
-    precision.push_back(static_cast<double>(tp) / (i + 1));
-    recall.push_back(static_cast<double>(tp) / total_positives);
+    c.score.push_back(scored[i].first);
+    c.precision.push_back(static_cast<double>(tp) / (i + 1));
+    c.recall.push_back(total_positives > 0 ? static_cast<double>(tp) / total_positives : 0.0);
   }
-  // All-point interpolation: precision made monotone from the right, summed over recall steps.
+  return c;
+}
+
+double averagePrecision(const PrCurve& c) {
+  std::vector<double> precision = c.precision;
   for (size_t i = precision.size(); i-- > 1;) precision[i - 1] = std::max(precision[i - 1], precision[i]);
   double ap = 0.0, prev_recall = 0.0;
   for (size_t i = 0; i < precision.size(); ++i) {
-    ap += (recall[i] - prev_recall) * precision[i];
-    prev_recall = recall[i];
+    ap += (c.recall[i] - prev_recall) * precision[i];
+    prev_recall = c.recall[i];
   }
   return ap;
 }
 
-Table1Builder::Table1Builder(std::vector<DetectionMethod> methods) : methods_(std::move(methods)) {}
+double averagePrecision(std::vector<std::pair<float, bool>> scored, int total_positives) {
+  if (total_positives <= 0) return 0.0;
+  return averagePrecision(precisionRecall(std::move(scored), total_positives));
+}
 
-void Table1Builder::beginSequence(const std::string& name) {
+std::vector<std::pair<float, bool>> matchVoc(const std::vector<Detection>& hypotheses,
+                                             const std::vector<cv::Rect>& labels, double min_iou) {
+  std::vector<size_t> order(hypotheses.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return hypotheses[a].score > hypotheses[b].score; });
+  std::vector<bool> claimed(labels.size(), false);
+  std::vector<std::pair<float, bool>> out;
+  for (size_t i : order) {
+    const Detection& d = hypotheses[i];
+    double best = 0.0;
+    int k_best = -1;
+    for (size_t k = 0; k < labels.size(); ++k) {
+      const double o = iou(d.box, labels[k]);
+      if (o > best) best = o, k_best = static_cast<int>(k);
+    }
+    // VOC: the most-overlapped box decides; if it is taken, the hypothesis is a duplicate (false).
+    const bool tp = k_best >= 0 && best >= min_iou && !claimed[k_best];
+    if (tp) claimed[k_best] = true;
+    out.emplace_back(d.score, tp);
+  }
+  return out;
+}
+
+Table1Builder::Table1Builder(std::vector<DetectionMethod> methods, double voc_iou)
+    : methods_(std::move(methods)), voc_iou_(voc_iou) {}
+
+void Table1Builder::beginSequence(const std::string& name, bool negatives_known) {
   PerSequence s;
   s.name = name;
+  s.negatives_known = negatives_known;
   for (DetectionMethod m : methods_) s.methods[m];
   sequences_.push_back(std::move(s));
 }
@@ -55,6 +106,15 @@ void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Re
   if (sequences_.empty()) throw std::logic_error("Table1Builder: beginSequence() first");
   PerSequence& s = sequences_.back();
   ++s.frames;
+  if (labels.empty() && !s.negatives_known) return;
+  for (DetectionMethod m : methods_) {
+    std::vector<Detection> own;
+    for (const Detection& d : list.detections)
+      if (d.method == m) own.push_back(d);
+    const auto voc = matchVoc(own, labels, voc_iou_);
+    auto& pm = s.methods[m].voc;
+    pm.insert(pm.end(), voc.begin(), voc.end());
+  }
   if (labels.empty()) return;
   ++s.labelled;
   s.positives += static_cast<int>(labels.size());
@@ -63,12 +123,8 @@ void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Re
     const int b = bestOf(list, m);
     if (b >= 0 && centreInside(list.detections[b].box, labels)) ++pm.correct;
     // Hypotheses best first claim the labelled boxes their centre falls in; the rest are false.
-    std::vector<const Detection*> hyp;
-    for (const Detection& d : list.detections)
-      if (d.method == m) hyp.push_back(&d);
-    std::stable_sort(hyp.begin(), hyp.end(), [](const Detection* a, const Detection* b) { return a->score > b->score; });
     std::vector<bool> claimed(labels.size(), false);
-    for (const Detection* d : hyp) {
+    for (const Detection* d : ofMethodBestFirst(list, m)) {
       bool tp = false;
       const cv::Point2f c = centreOf(d->box);
       for (size_t k = 0; k < labels.size(); ++k)
@@ -83,18 +139,54 @@ void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Re
 
 Table1 Table1Builder::table() const {
   Table1 t;
+  t.voc_iou = voc_iou_;
   for (DetectionMethod m : methods_) t.methods.push_back(methodName(m));
+  std::map<DetectionMethod, std::vector<std::pair<float, bool>>> pooled;
   for (const PerSequence& s : sequences_) {
     t.sequences.push_back(s.name);
     t.frames[s.name] = s.frames;
     t.labelled_frames[s.name] = s.labelled;
+    t.positives[s.name] = s.positives;
+    t.voc_positives += s.positives;
     for (DetectionMethod m : methods_) {
       const PerMethod& pm = s.methods.at(m);
-      t.fraction[methodName(m)][s.name] = s.labelled > 0 ? static_cast<double>(pm.correct) / s.labelled : 0.0;
-      t.ap[methodName(m)][s.name] = averagePrecision(pm.scored, s.positives);
+      const std::string name = methodName(m);
+      t.fraction[name][s.name] = s.labelled > 0 ? static_cast<double>(pm.correct) / s.labelled : 0.0;
+      t.ap[name][s.name] = averagePrecision(pm.scored, s.positives);
+      t.voc_ap[name][s.name] = averagePrecision(pm.voc, s.positives);
+      pooled[m].insert(pooled[m].end(), pm.voc.begin(), pm.voc.end());
     }
   }
+  for (DetectionMethod m : methods_) {
+    const std::string name = methodName(m);
+    t.voc_pr[name] = precisionRecall(pooled[m], t.voc_positives);
+    t.voc_ap_all[name] = t.voc_positives > 0 ? averagePrecision(t.voc_pr[name]) : 0.0;
+  }
   return t;
+}
+
+double Table1::meanFraction(const std::string& m) const {
+  double sum = 0;
+  int n = 0;
+  for (const std::string& s : sequences)
+    if (labelled_frames.at(s) > 0) sum += fraction.at(m).at(s), ++n;
+  return n > 0 ? sum / n : 0.0;
+}
+
+void Table1::addRows(const Table1& other, const std::string& suffix) {
+  if (other.sequences != sequences) throw std::invalid_argument("Table1::addRows: the tables have other sequences");
+  for (const std::string& m : other.methods) {
+    const std::string name = m + suffix;
+    if (std::find(methods.begin(), methods.end(), name) != methods.end())
+      throw std::invalid_argument("Table1::addRows: row '" + name + "' exists");
+    methods.push_back(name);
+    fraction[name] = other.fraction.at(m);
+    ap[name] = other.ap.at(m);
+    voc_ap[name] = other.voc_ap.at(m);
+    voc_ap_all[name] = other.voc_ap_all.at(m);
+    voc_pr[name] = other.voc_pr.at(m);
+    mode[name] = other.mode.count(m) ? other.mode.at(m) : "";
+  }
 }
 
 nlohmann::json Table1::toJson() const {
@@ -112,36 +204,80 @@ nlohmann::json Table1::toJson() const {
   }
   j["frames"] = nlohmann::json::object();
   for (const std::string& s : sequences) j["frames"][s] = {{"total", frames.at(s)}, {"labelled", labelled_frames.at(s)}};
+  j["mean"] = nlohmann::json::object();
+  j["modes"] = nlohmann::json::object();
+  for (const std::string& m : methods) {
+    j["mean"][m] = meanFraction(m);
+    j["modes"][m] = mode.count(m) ? mode.at(m) : "";
+  }
+  nlohmann::json voc = {{"iou", voc_iou}, {"positives", voc_positives}};
+  voc["ap"] = nlohmann::json::object();
+  voc["ap_all"] = nlohmann::json::object();
+  voc["pr"] = nlohmann::json::object();
+  for (const std::string& m : methods) {
+    voc["ap"][m] = nlohmann::json::object();
+    for (const std::string& s : sequences) voc["ap"][m][s] = voc_ap.at(m).at(s);
+    voc["ap_all"][m] = voc_ap_all.at(m);
+    const PrCurve& c = voc_pr.at(m);
+    nlohmann::json r = nlohmann::json::array(), p = nlohmann::json::array(), sc = nlohmann::json::array();
+    for (size_t i = 0; i < c.recall.size(); ++i) {
+      const bool step = i == 0 ? c.recall[i] > 0 : c.recall[i] > c.recall[i - 1];
+      if (step || i + 1 == c.recall.size()) r.push_back(c.recall[i]), p.push_back(c.precision[i]), sc.push_back(c.score[i]);
+    }
+    voc["pr"][m] = {{"recall", r}, {"precision", p}, {"score", sc}, {"hypotheses", c.recall.size()}};
+  }
+  j["voc"] = voc;
   return j;
 }
 
 std::string Table1::toMarkdown() const {
   std::ostringstream o;
+  auto header = [&](const char* last) {
+    o << "| method |";
+    for (const std::string& s : sequences) o << " " << s << " |";
+    o << " " << last << " |\n|---|";
+    for (size_t i = 0; i <= sequences.size(); ++i) o << "---|";
+    o << "\n";
+  };
   o << "Fraction of labelled frames whose best detection's centre lies in a labelled box "
-       "(ARL-TN-0474 Table 1 layout).\n\n| method |";
-  for (const std::string& s : sequences) o << " " << s << " |";
-  o << "\n|---|";
-  for (size_t i = 0; i < sequences.size(); ++i) o << "---|";
-  o << "\n";
+       "(ARL-TN-0474 Table 1 layout).\n\n";
+  header("mean");
   o << std::fixed << std::setprecision(2);
   for (const std::string& m : methods) {
     o << "| " << m << " |";
     for (const std::string& s : sequences) o << " " << fraction.at(m).at(s) << " |";
-    o << "\n";
+    o << " " << meanFraction(m) << " |\n";
   }
-  o << "\nAverage precision over every scored hypothesis (after NMS):\n\n| method |";
-  for (const std::string& s : sequences) o << " " << s << " |";
-  o << "\n|---|";
-  for (size_t i = 0; i < sequences.size(); ++i) o << "---|";
-  o << "\n";
+  o << "\nAverage precision over every scored hypothesis (after NMS), centre criterion:\n\n";
+  header("-");
   for (const std::string& m : methods) {
     o << "| " << m << " |";
     for (const std::string& s : sequences) o << " " << ap.at(m).at(s) << " |";
-    o << "\n";
+    o << " - |\n";
+  }
+  o << "\nAverage precision, PASCAL VOC (IoU >= " << voc_iou << ", all-point), per sequence and pooled ("
+    << voc_positives << " labelled boxes):\n\n";
+  header("all");
+  for (const std::string& m : methods) {
+    o << "| " << m << " |";
+    for (const std::string& s : sequences) o << " " << voc_ap.at(m).at(s) << " |";
+    o << " " << voc_ap_all.at(m) << " |\n";
   }
   o << "\nFrames (labelled / total):";
   for (const std::string& s : sequences) o << " " << s << " " << labelled_frames.at(s) << "/" << frames.at(s) << ";";
   o << "\n";
+  return o.str();
+}
+
+std::string Table1::toCsv() const {
+  std::ostringstream o;
+  o << "method,mode,sequence,labelled_frames,frames,fraction,ap_centre,ap_voc\n";
+  o << std::setprecision(6);
+  for (const std::string& m : methods)
+    for (const std::string& s : sequences)
+      o << csvField(m) << "," << csvField(mode.count(m) ? mode.at(m) : "") << "," << csvField(s) << ","
+        << labelled_frames.at(s) << "," << frames.at(s) << "," << fraction.at(m).at(s) << "," << ap.at(m).at(s) << ","
+        << voc_ap.at(m).at(s) << "\n";
   return o.str();
 }
 

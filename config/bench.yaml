@@ -15,8 +15,8 @@ modules:
     # --speed 0: the pace is --max-rate's ({rate} Hz, 0 = as fast as the pipeline takes them).
     # --preload: the sequence is read once and replayed from memory, as a live sensor
     # delivers decoded images: the source costs no file reading or PNG decoding.
-    # Raw colour and depth: on one machine copying 1.5 MB is far cheaper than JPEG
-    # and zlib (capture 13 -> 2 ms CPU a frame, cloud-filter 7.5 -> 4 ms; README of
-    # pipeline-bench). Between machines keep the defaults (jpeg + zlib, 150 kB).
+    # Raw colour and depth: on one machine copying 1.5 MB is cheaper than JPEG and
+    # zlib (capture 7.4 -> 2.3 ms CPU a frame, cloud-filter 7.0 -> 6.4 ms; README of
+    # kinect-capture). Between machines keep the defaults (jpeg + zlib, 150 kB).
     command: [kinect-capture, --source, "{source}", --loop, --preload, "300", --speed, "0", --max-rate, "{rate}", --stamp, now,
               --color-encoding, raw, --depth-encoding, raw]

@@ -112,8 +112,15 @@ rgbd::Segmentation segments(int n, int min_side = 30, int max_side = 200) {
     const int w = side(rng), h = side(rng);
     seg.bbox = cv::Rect(std::min(px(rng), 640 - w), std::min(py(rng), 480 - h), w, h);
     seg.radius = radius(rng);
+    seg.extent = Eigen::Vector3f(0.3f, 0.2f, 0.1f);
+    seg.support_height = 0.2f;
     s.segments.push_back(seg);
   }
+  // A label image (step 2, as the fast segmenter's) so the colour term has pixels to read.
+  s.label_step = 2;
+  s.labels = cv::Mat::zeros(240, 320, CV_16UC1);
+  for (const rgbd::Segment& seg : s.segments)
+    s.labels(cv::Rect(seg.bbox.x / 2, seg.bbox.y / 2, seg.bbox.width / 2, seg.bbox.height / 2)).setTo(seg.id);
   return s;
 }
 
@@ -121,7 +128,7 @@ void runDetector(benchmark::State& state, std::vector<rgbd::DetectionMethod> met
                  int min_side = 30, int max_side = 200) {
   rgbd::DetectorParams params;
   params.methods = std::move(methods);
-  rgbd::HogDetector detector(params);
+  rgbd::HogDetector detector(params);  // whitened-hog: the default model the build trained
   detector.setPrototypes({prototype()});
   const rgbd::Segmentation seg = segments(n_segments, min_side, max_side);
   for (auto _ : state) benchmark::DoNotOptimize(detector.detect(frame(), seg));
@@ -154,6 +161,30 @@ BENCHMARK(BM_Detector_TargetScaling)->Arg(20)->Unit(benchmark::kMillisecond);
 
 void BM_Detector_AllFour(benchmark::State& state) { runDetector(state, rgbd::allMethods(), static_cast<int>(state.range(0))); }
 BENCHMARK(BM_Detector_AllFour)->Arg(20)->Unit(benchmark::kMillisecond);
+
+// whitened-hog with every term (HOG, shape, colour) over a frame's segments: each box resized
+// to the canonical window at 2 box scales, 6 templates; the default model of the build.
+void BM_Detector_WhitenedHog(benchmark::State& state) {
+  runDetector(state, {rgbd::DetectionMethod::kWhitenedHog}, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_Detector_WhitenedHog)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond)->Repetitions(5)
+    ->DisplayAggregatesOnly(true);
+
+// The node's default (config/hog-detector.yaml): whitened-hog deciding, multi-scale beside it.
+void BM_Detector_WhitenedHogAndMultiScale(benchmark::State& state) {
+  runDetector(state, {rgbd::DetectionMethod::kWhitenedHog, rgbd::DetectionMethod::kMultiScale},
+              static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_Detector_WhitenedHogAndMultiScale)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Repetitions(5)
+    ->DisplayAggregatesOnly(true);
+
+// All five methods, 20 segments.
+void BM_Detector_AllFive(benchmark::State& state) {
+  std::vector<rgbd::DetectionMethod> all = rgbd::allMethods();
+  all.insert(all.begin(), rgbd::DetectionMethod::kWhitenedHog);
+  runDetector(state, all, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_Detector_AllFive)->Arg(20)->Unit(benchmark::kMillisecond);
 
 // Image-only baseline: the prototype (longer side 300) at scales 0.4..1.0 over the whole frame.
 void BM_Detector_ImageOnly(benchmark::State& state) { runDetector(state, {rgbd::DetectionMethod::kImageOnly}, 0); }

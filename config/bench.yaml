@@ -1,5 +1,8 @@
 # What rgbd-bench measures: the pipeline with {mode} (fast | paper), capture at
-# {rate} Hz (0 = flat out) from {source}. Same keys as pipeline.yaml.
+# {rate} Hz (0 = flat out) from {source}. Same keys as pipeline.yaml. {pace_by} is
+# RGBD_DETECTIONS flat out (the capture keeps 2 frames in flight: as fast as the
+# pipeline takes them, instead of flooding 2 cores with 70-160 raw frames a second)
+# and none at a fixed rate.
 log_dir: out/bench
 restart_delay_s: 0.5
 modules:
@@ -19,4 +22,4 @@ modules:
     # zlib (capture 7.4 -> 2.3 ms CPU a frame, cloud-filter 7.0 -> 6.4 ms; README of
     # kinect-capture). Between machines keep the defaults (jpeg + zlib, 150 kB).
     command: [kinect-capture, --source, "{source}", --loop, --preload, "300", --speed, "0", --max-rate, "{rate}", --stamp, now,
-              --color-encoding, raw, --depth-encoding, raw]
+              --color-encoding, raw, --depth-encoding, raw, --pace-by, "{pace_by}", --in-flight, "2"]

@@ -144,7 +144,8 @@ int main(int argc, char** argv) {
         config.log_dir = out_dir + "/" + label;
         for (auto& m : config.modules)
           m.command = launcher::expandCommand(m.command, {{"mode", mode}, {"rate", rate}, {"source", source},
-                                                          {"log_dir", config.log_dir}});
+                                                          {"log_dir", config.log_dir},
+                                                          {"pace_by", rate == "0" ? kDetectionsChannel : "none"}});
         bench::StageTimes times(stages);
         Recorder recorder;
         recorder.times = &times;

@@ -100,7 +100,9 @@ TEST(ImportExport, RawRoundTripIsExact) {
       EXPECT_EQ(contents.frames[i].seq, static_cast<int64_t>(i));
       EXPECT_EQ(contents.frames[i].color_encoding, +frame_t::COLOR_RGB8);
       EXPECT_EQ(contents.frames[i].depth_encoding, +frame_t::DEPTH_U16_MM_ZLIB);
-      if (c.name == "tiff") EXPECT_EQ(contents.event_times[i], truth[i].utime) << "event time = capture time";
+      if (c.name == "tiff") {
+        EXPECT_EQ(contents.event_times[i], truth[i].utime) << "event time = capture time";
+      }
     }
     r = runShell(binDir() + "/rgbd-export -i " + q(log) + " -o " + q(seq) + " --depth-scale 1000");
     ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -175,7 +177,9 @@ TEST(Node, DummyDeviceIntoAFileLog) {
     EXPECT_EQ(m.color_encoding, +frame_t::COLOR_JPEG);
     EXPECT_EQ(m.depth_encoding, +frame_t::DEPTH_U16_MM_ZLIB);
     EXPECT_DOUBLE_EQ(m.camera.fx, 262.5);
-    if (i > 0) EXPECT_GT(m.utime, c.frames[i - 1].utime);
+    if (i > 0) {
+      EXPECT_GT(m.utime, c.frames[i - 1].utime);
+    }
   }
   const RgbdFrame f = decodeFrame(c.frames.back());
   EXPECT_EQ(f.depth.at<uint16_t>(0, 100), 2000);
@@ -199,6 +203,27 @@ TEST(Node, FileSourceLoopDecimateAndRawEncoding) {
     const RgbdFrame f = decodeFrame(c.frames[i]);
     EXPECT_EQ(cv::norm(f.depth, truth[expect[i]].depth, cv::NORM_INF), 0.0) << i;
   }
+}
+
+TEST(Node, PreloadedLoopPacedByDetectionsGoesOnWhenNoneCome) {
+  // --pace-by with no detector: the first --in-flight frames go out at once, every
+  // later one after --pace-timeout; the frames are the preloaded ones, looped.
+  RGBD_REQUIRE_SHARED_DATA(tiff, "pcl/grabber_sequences/tiff");
+  TempDir dir;
+  const std::string log = dir.str() + "/paced.lcmlog";
+  auto r = runShell(binDir() + "/kinect-capture -s pairs:" + tiff + " --loop --preload 2 --speed 0 --max-frames 4 " +
+                    "--pace-by RGBD_DETECTIONS --in-flight 2 --pace-timeout 0.1 --color-encoding raw --depth-encoding raw " +
+                    "--channel CAM_P --lcm-url " + q("file://" + log + "?mode=w"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const LogContents c = readLog(log, "CAM_P");
+  ASSERT_EQ(c.frames.size(), 4u);
+  const std::vector<RgbdFrame> truth = readAll("pairs:" + tiff);
+  const int expect[4] = {0, 1, 0, 1};  // only the first 2 frames were preloaded
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(c.frames[i].seq, i);
+    EXPECT_EQ(cv::norm(decodeFrame(c.frames[i]).depth, truth[expect[i]].depth, cv::NORM_INF), 0.0) << i;
+  }
+  EXPECT_NE(runShell(binDir() + "/kinect-capture -s openni2:Dummy --preload 0 --in-flight 0 --help").exit_code, 0);
 }
 
 TEST(Node, LostDeviceIsRetriedWithDegradedStatus) {

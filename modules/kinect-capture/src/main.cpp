@@ -12,6 +12,7 @@
 #include "rgbd/capture/sources.hpp"
 #include "rgbd/compression.hpp"
 #include "rgbd/config.hpp"
+#include "rgbd/detection_list_t.hpp"
 #include "rgbd/frame_t.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/status_t.hpp"
@@ -70,6 +71,20 @@ int main(int argc, char** argv) {
                  "reading or image decoding per frame, as from a live sensor; ~1.5 MB a 640x480 frame; 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(0, 2000));
+  std::string pace_by;
+  int in_flight = 2;
+  double pace_timeout = 10.0;
+  app.add_option("--pace-by", pace_by,
+                 "File sources: a channel of rgbd::detection_list_t; publish a frame only when the detections of the "
+                 "frame --in-flight frames before it have arrived (a closed loop: 'flat out' at the pace the pipeline "
+                 "takes, without flooding it; \"\" or none = off)");
+  app.add_option("--in-flight", in_flight, "With --pace-by: frames published but not yet detected")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  app.add_option("--pace-timeout", pace_timeout,
+                 "With --pace-by: seconds without detections after which the next frame goes out anyway")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 600.0));
   app.add_flag("--wait-for-device", wait_for_device, "Live sources: retry until the device appears instead of exiting");
   app.add_option("--retry-period", retry_period, "Live sources: seconds between attempts to reopen a lost device")
       ->capture_default_str()
@@ -91,6 +106,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "kinect-capture: %s\n", e.what());
     return 1;
   }
+
+  // --pace-by: the newest frame seq whose detections arrived.
+  int64_t detected_seq = -1;
+  if (pace_by == "none") pace_by.clear();
+  if (!pace_by.empty())
+    node->subscribe<detection_list_t>(
+        pace_by, [&](const detection_list_t& d) { detected_seq = std::max(detected_seq, d.seq); }, 2,
+        /*track_sequence=*/false);
 
   const bool live_uri = looksLive(source_options.uri);
   std::unique_ptr<FrameSource> source;
@@ -194,6 +217,20 @@ int main(int argc, char** argv) {
       if (Clock::now() < earliest) {  // a live sensor does not wait: this frame is left out
         ++rate_limited;
         continue;
+      }
+    }
+    if (!pace_by.empty() && file_source) {
+      // Wait until frame (published - in_flight) is detected, or nothing came for --pace-timeout
+      // (a frame lost on the way must not stop the loop).
+      auto last_progress = Clock::now();
+      int64_t seen = detected_seq;
+      while (node->ok() && detected_seq < published - in_flight &&
+             secondsSince(last_progress) < pace_timeout) {
+        node->spinOnce(5);
+        if (detected_seq != seen) {
+          seen = detected_seq;
+          last_progress = Clock::now();
+        }
       }
     }
     if (!node->ok()) break;

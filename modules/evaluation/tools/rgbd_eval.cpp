@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -237,6 +238,14 @@ int main(int argc, char** argv) {
                    100.0 * done / std::max<size_t>(total, 1),
                    duration(std::chrono::duration<double>(Clock::now() - start).count()), eta());
     }
+    // The report shows a sequence's examples together: first mode first, then the next.
+    auto order = [&](const rgbd::ExampleFrame& e) {
+      size_t s = 0;
+      while (s < folders.size() && folders[s].name() != e.sequence) ++s;
+      return std::make_pair(s, static_cast<size_t>(std::find(modes.begin(), modes.end(), e.mode) - modes.begin()));
+    };
+    std::stable_sort(examples.begin(), examples.end(),
+                     [&](const rgbd::ExampleFrame& a, const rgbd::ExampleFrame& b) { return order(a) < order(b); });
     rgbd::Table1 t = runs.front().table->table();
     for (const std::string& m : t.methods) t.mode[m] = runs.front().mode;
     for (size_t k = 1; k < runs.size(); ++k) {

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
                "to end, at 30 Hz and flat out, fast and paper mode"};
   std::string pipeline_file = configDir() + "/bench.yaml", source = "", modes = "fast,paper",
               rates = "30,0", out_dir = "out/bench", lcm_url;
-  double duration = 20, warmup = 3;
+  double duration = 20, warmup = 3, tail = 6;
   bool private_network = true;
   // What cloud-filter, segmenter and kinect-capture set for themselves (mallopt in
   // their main): keep frame-sized buffers in the heap instead of mapping fresh
@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "Seconds measured per run (after the warm-up)")->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "Seconds ignored at the start of each run")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--tail", tail,
+                 "Seconds waited after the window for its last frames' detections (paper mode takes ~4 s)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--out", out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: the project's, in a private network namespace)");
@@ -168,7 +172,7 @@ int main(int argc, char** argv) {
         std::map<std::string, int64_t> first_t, last_t;  // when each was sampled
         std::map<std::string, double> rss_max;
         int64_t next_sample = measure_from;
-        while (nowMicros() < measure_to + 1000000 && supervisor.processes().size()) {  // +1 s for the tail to arrive
+        while (nowMicros() < measure_to + static_cast<int64_t>(tail * 1e6) && supervisor.processes().size()) {
           lcm.handleTimeout(20);
           for (const std::string& e : supervisor.poll(nowMicros())) std::cout << "\n  " << e;
           const int64_t now = nowMicros();

@@ -184,8 +184,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> photos, background_dirs;
   int frames = 8, clusters = 6, background_every = 8, window_cells = 8, margin_cells = 1, min_label_side = 16;
   int min_segment_side = 12;
-  bool generated_templates = true;
-  double lambda_factor = 0.01, fp_weight = 2.0;
+  bool generated_templates = true, bagless_copies = true;
+  double lambda_factor = 0.01, fp_weight = 1.0;
   std::vector<double> box_scales{1.0, 1.25};
   app.add_option("--out", out, "Model file to write (JSON); required unless --evaluate");
   app.add_option("--template-seeds", template_seeds,
@@ -200,6 +200,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_flag("--generated-templates,!--no-generated-templates", generated_templates,
                "Templates from the bags of the template frames (k-means of their HOG)")
+      ->capture_default_str();
+  app.add_flag("--bagless-copies,!--no-bagless-copies", bagless_copies,
+               "Also calibrate on each preset's room with its bags removed (half the frames): more frames without a bag "
+               "for the thresholds")
       ->capture_default_str();
   app.add_option("--clusters", clusters, "Generated templates (k-means clusters of the bag boxes)")
       ->capture_default_str()
@@ -404,9 +408,16 @@ int main(int argc, char** argv) {
     std::vector<SegmentSample> samples;
     std::vector<FrameInfo> frame_info;
     for (int seed : cseeds)
-      for (const std::string& name : presets) {
+      for (const std::string& name : presets)
+        for (int copy = 0; copy < (bagless_copies ? 2 : 1); ++copy) {
         rgbd::synth::SequenceSpec spec = rgbd::synth::preset(name);
         spec.frames = frames;
+        if (copy == 1) {
+          // The same room without its bags: frames where any detection is a false positive.
+          if (spec.bags.empty()) continue;
+          spec.bags.clear();
+          spec.frames = std::max(1, frames / 2);
+        }
         const rgbd::synth::SequenceGenerator gen(spec, static_cast<uint64_t>(seed));
         for (int i = 0; i < gen.size(); ++i) {
           rgbd::synth::SynthFrame f = gen.render(i);
@@ -572,6 +583,7 @@ int main(int argc, char** argv) {
                       {"calib_bag_segments", npos},
                       {"calib_other_segments", nneg},
                       {"fp_weight", fp_weight},
+                      {"bagless_copies", bagless_copies},
                       {"subsets", subsets},
                       {"segmenter_mode", segmenter_options.mode}};
     model.save(out);

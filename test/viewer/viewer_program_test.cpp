@@ -71,8 +71,15 @@ TEST(ViewerProgram, DisplaysInAWindowOnAVirtualXServer) {
 
 TEST(ViewerProgram, WindowOpenWithoutFramesStopsCleanlyOnSigterm) {
   if (rgbd::test::runShell("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";
-  const auto r = rgbd::test::runShell("timeout 30 xvfb-run -a sh -c '" + viewerProgram() +
-                                      " --display --lcm-url memq:// & p=$!; sleep 1; kill -TERM $p; wait $p' 2>&1");
+  // SIGTERM only once the node is up (its "LCM ... (pid" line comes after the handlers are
+  // installed): a fixed sleep lost that race on a loaded machine.
+  rgbd::test::TempDir dir;
+  const std::string log = dir.str() + "/viewer.log";
+  const auto r = rgbd::test::runShell(
+      "timeout 60 xvfb-run -a sh -c '" + viewerProgram() + " --display --lcm-url memq:// > " + log +
+      " 2>&1 & p=$!; i=0; while ! grep -q \"(pid\" " + log +
+      " && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done; sleep 0.5; kill -TERM $p; wait $p; e=$?; cat " + log +
+      "; exit $e' 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("rendered 0,"), std::string::npos) << r.output;
 }

@@ -314,9 +314,8 @@ TEST(WhitenedHog, NodeLoadsTheModel) {
   EXPECT_NE(ok.output.find("exit=0"), std::string::npos) << ok.output;
 }
 
-// The default model the build trained on generated scenes, on seeds it was not trained on: a
-// bag on the floor is found in most frames; in an empty room at most 2 of 6 frames have a false
-// positive (2 measured: the false-positive target of issue #8 is not met, README).
+// The default model the build trained on generated scenes, on a seed it was not trained on (5):
+// a bag on the floor is found in most frames (measured 5 of 6); an empty room gives no detection.
 TEST(WhitenedHog, DefaultModelOnGeneratedScenes) {
   const std::string bin = rgbd::test::binDir();
   if (!std::filesystem::exists(rgbd::defaultModelPath())) GTEST_SKIP() << "no default model " << rgbd::defaultModelPath();
@@ -331,9 +330,7 @@ TEST(WhitenedHog, DefaultModelOnGeneratedScenes) {
       "/config/segmenter.yaml --evaluate " + rgbd::defaultModelPath() + " " + dir.str() + "/empty " + dir.str() +
       "/floor 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto empty = r.output.find("| empty | 0 | 0.00 | 6 | ");
-  ASSERT_NE(empty, std::string::npos) << r.output;
-  EXPECT_LE(std::stod(r.output.substr(empty + 24, 4)), 2.0 / 6 + 1e-3) << r.output;
+  EXPECT_NE(r.output.find("| empty | 0 | 0.00 | 6 | 0.00 | 0.00 |"), std::string::npos) << r.output;
   const auto at = r.output.find("| floor | 6 | ");
   ASSERT_NE(at, std::string::npos) << r.output;
   EXPECT_GE(std::stod(r.output.substr(at + 14, 4)), 0.8) << r.output;

@@ -33,13 +33,18 @@ TEST(Nodes, CloudFilterAndSegmenterOverUdpm) {
   const std::string script =
       "URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
       "lcm-logger --lcm-url=\"$URL\" -c RGBD_SEGMENTS " + out + " >/dev/null 2>&1 & L=$!\n" +
-      bin + "/segmenter --lcm-url \"$URL\" & S=$!\n" +
-      bin + "/cloud-filter --lcm-url \"$URL\" & F=$!\n"
-      "sleep 1.5\n"
+      bin + "/segmenter --lcm-url \"$URL\" >" + dir.str() + "/s.log 2>&1 & S=$!\n" +
+      bin + "/cloud-filter --lcm-url \"$URL\" >" + dir.str() + "/f.log 2>&1 & F=$!\n"
+      // Play only once both nodes have subscribed (they log their URL right before):
+      // on a loaded machine their start-up can take longer than any fixed sleep.
+      "for i in $(seq 300); do grep -q 'LCM udpm' " + dir.str() + "/s.log && grep -q 'LCM udpm' " + dir.str() +
+      "/f.log && break; sleep 0.1; done\n"
+      "sleep 0.5\n"
       "lcm-logplayer --lcm-url=\"$URL\" " + frames + "\n"
       "sleep 2\n"
       "kill -INT $F $S; wait $F; RF=$?; wait $S; RS=$?\n"
       "kill -INT $L; wait $L\n"
+      "cat " + dir.str() + "/f.log " + dir.str() + "/s.log\n"
       "echo \"filter=$RF segmenter=$RS\"\n";
   const rgbd::test::CommandResult r = rgbd::test::runInPrivateNetwork(script);
   EXPECT_NE(r.output.find("filter=0 segmenter=0"), std::string::npos) << r.output;  // clean exit on SIGINT

@@ -34,8 +34,8 @@ TEST(Flood, InvalidMessagesOnEveryChannelAreRejectedAndCountedAndGoodFramesStill
       bin("segmenter") + " > " + dir.str() + "/segmenter.txt 2>&1 & S=$!\n" +
       bin("cloud-filter") + " > " + dir.str() + "/filter.txt 2>&1 & F=$!\n" +
       bin("rgbd-viewer") + " --out " + dir.str() + "/viewer --every 1000 > " + dir.str() +
-      "/viewer.txt 2>&1 & V=$!\n"
-      "sleep 1.5\n" +
+      "/viewer.txt 2>&1 & V=$!\n" +
+      waitForHeartbeats(log, {"cloud-filter", "segmenter", "hog-detector", "rgbd-viewer"}) + "sleep 0.3\n" +
       bin("rgbd-test-publisher") + " --mode flood --count " + std::to_string(kPerChannel) + " --rate 400 --seed 7\n"
       "sleep 1\necho good-start=$(date +%s%6N)\n"
       "lcm-logplayer -s 0.25 " + frames_log + "\nsleep 3\n"

@@ -34,8 +34,8 @@ Replay replay(const test::TempDir& dir, const std::string& frames_log, double sp
       "export LCM_DEFAULT_URL='" + kUrl + "'\n"
       "lcm-logger --quiet -c 'RGBD_DETECTIONS|RGBD_STATUS' " + log + " & G=$!\n" +
       bin("hog-detector") + " > /dev/null 2>&1 & D=$!\n" + bin("segmenter") + " > /dev/null 2>&1 & S=$!\n" +
-      bin("cloud-filter") + " > /dev/null 2>&1 & F=$!\n"
-      "sleep 1.5\n"
+      bin("cloud-filter") + " > /dev/null 2>&1 & F=$!\n" +
+      waitForHeartbeats(log, {"cloud-filter", "segmenter", "hog-detector"}) + "sleep 0.3\n"
       "lcm-logplayer -s " + std::to_string(speed) + " " + frames_log + "\necho played\n"
       // Let the last frames through, then stop: the last heartbeat (STOPPING) holds the counters.
       "sleep 3\nkill -INT $F $S $D; wait $F $S $D; echo stopped=$?\nsleep 0.3\nkill -INT $G; wait $G\n");

@@ -126,6 +126,15 @@ inline int64_t int64Of(const std::string& output, const std::string& key) {
   return v.empty() ? -1 : std::stoll(v);
 }
 
+/// A shell snippet that waits (at most 20 s) until lcm-logger's `log` holds a heartbeat
+/// of each module: they have started and subscribed (a node subscribes before its
+/// first heartbeat), however long a loaded machine took to start them.
+inline std::string waitForHeartbeats(const std::string& log, const std::vector<std::string>& modules) {
+  std::string all;
+  for (const std::string& m : modules) all += " && grep -q -a '" + m + "' " + log;
+  return "i=0; while [ $i -lt 200 ]; do [ -s " + log + " ]" + all + " && break; sleep 0.1; i=$((i+1)); done\n";
+}
+
 /// A shell snippet that prints "NAME=<VmRSS kB>" for process PIDVAR (a shell variable name).
 inline std::string printRss(const std::string& name, const std::string& pid_var) {
   return "echo " + name + "=$(awk '/^VmRSS:/{print $2}' /proc/$" + pid_var + "/status)\n";

@@ -47,7 +47,8 @@ TEST(TwoHosts, CaptureAndFilterOnOneSegmenterAndDetectorOnTheOtherGiveTheSingleM
   const std::string one_log = dir.str() + "/one.lcmlog";
   const test::CommandResult one = test::runInPrivateNetwork(
       "export LCM_DEFAULT_URL='" + kUrl + "'\n" + consumers(one_log) + bin("cloud-filter") +
-      " > /dev/null 2>&1 & F=$!\nsleep 1.5\n" + capture(seq) + "echo capture-exit=$?\n" + kStopConsumers +
+      " > /dev/null 2>&1 & F=$!\n" + waitForHeartbeats(one_log, {"segmenter", "hog-detector", "cloud-filter"}) +
+      "sleep 0.3\n" + capture(seq) + "echo capture-exit=$?\n" + kStopConsumers +
       "kill -INT $F; wait $F; echo filter-exit=$?\n");
   ASSERT_NE(one.output.find("capture-exit=0"), std::string::npos) << one.output;
   ASSERT_NE(one.output.find("detector-exit=0"), std::string::npos) << one.output;
@@ -57,9 +58,10 @@ TEST(TwoHosts, CaptureAndFilterOnOneSegmenterAndDetectorOnTheOtherGiveTheSingleM
   const auto [a, b] = test::runOnTwoHosts(
       "export LCM_DEFAULT_URL='" + kTwoHostUrl + "'\n"
       "i=0; while [ ! -f " + ready + " ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done\n" +
-      bin("cloud-filter") + " > /dev/null 2>&1 & F=$!\nsleep 1.5\n" + capture(seq) +
+      bin("cloud-filter") + " > /dev/null 2>&1 & F=$!\nsleep 2\n" + capture(seq) +
       "echo capture-exit=$?\nsleep 2\nkill -INT $F; wait $F; echo filter-exit=$?\ntouch " + done + "\n",
-      "export LCM_DEFAULT_URL='" + kTwoHostUrl + "'\n" + consumers(two_log) + "sleep 0.5\ntouch " + ready +
+      "export LCM_DEFAULT_URL='" + kTwoHostUrl + "'\n" + consumers(two_log) +
+      waitForHeartbeats(two_log, {"segmenter", "hog-detector"}) + "touch " + ready +
       "\ni=0; while [ ! -f " + done + " ] && [ $i -lt 400 ]; do sleep 0.1; i=$((i+1)); done\n" + kStopConsumers);
   ASSERT_NE(a.output.find("capture-exit=0"), std::string::npos) << "host A:\n" << a.output << "host B:\n" << b.output;
   ASSERT_NE(a.output.find("filter-exit=0"), std::string::npos) << a.output;

@@ -36,7 +36,8 @@ echo "sanitize: built $build in $(( $(date +%s) - start )) s"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0}
 # Open finding (docs/STACK-NOTES.md): UBSan's vptr check reports every callback of
 # lcm::LCMMHUntypedSubscription (lcm-cpp-impl.hpp:108) and halts the process; runtime
-# suppressions do not match it. RGBD_ASAN_FLAGS="-O1 -g1 -fno-sanitize=vptr" builds without that check.
+# suppressions do not match it, and -fno-sanitize=vptr in RGBD_ASAN_FLAGS does not help (the
+# top CMakeLists.txt's -fsanitize=undefined comes later on the command line and wins).
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build"
 echo "sanitize: ctest, excluding '$KNOWN_PCL_ABORTS' (PCL MLS aborts under ASan inside libpcl_surface)"

@@ -6,6 +6,7 @@
 #include <pcl/surface/mls.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -28,6 +29,16 @@ uint32_t packRgb(const cv::Vec3b& rgb) { return (uint32_t(rgb[0]) << 16) | (uint
 
 bool finitePoint(const CloudPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
+constexpr int kMaxAdaptiveSmooth = 10;
+constexpr int kMaxAdaptiveNormal = 20;
+
+// The window radius at depth z: `radius` up to `reference` metres, then growing
+// linearly with z (reference <= 0: fixed), at most `cap`.
+int adaptiveRadius(int radius, float z, float reference, int cap) {
+  if (!(reference > 0) || z <= reference) return radius;
+  return std::min(cap, std::max(radius, static_cast<int>(std::lround(radius * z / reference))));
+}
+
 }  // namespace
 
 std::string CloudFilterParams::problem() const {
@@ -40,6 +51,8 @@ std::string CloudFilterParams::problem() const {
   if (!finite_pos(discontinuity) || discontinuity > 1)
     return "discontinuity must be in (0, 1] (fraction of depth), got " + std::to_string(discontinuity);
   if (normal_radius < 1 || normal_radius > 20) return "normal_radius must be in 1..20, got " + std::to_string(normal_radius);
+  if (depth_adaptive && (!finite_pos(reference_depth_m) || reference_depth_m > 20))
+    return "reference_depth_m must be in (0, 20] metres, got " + std::to_string(reference_depth_m);
   if (!(voxel_leaf == 0 || (finite_pos(voxel_leaf) && voxel_leaf >= 0.001 && voxel_leaf <= 1)))
     return "voxel_leaf must be 0 (off) or in [0.001, 1] metres, got " + std::to_string(voxel_leaf);
   if (!finite_pos(mls_radius) || mls_radius > 1) return "mls_radius must be in (0, 1] metres, got " + std::to_string(mls_radius);
@@ -65,6 +78,13 @@ void addCloudFilterOptions(CLI::App& app, CloudFilterParams& p, const std::strin
                  "fast: a depth jump above this fraction of depth separates surfaces (smoothing, normals)")
       ->capture_default_str();
   app.add_option(name("normal-radius"), p.normal_radius, "fast: grid pixels spanned by a normal's tangents")
+      ->capture_default_str();
+  app.add_option(name("depth-adaptive"), p.depth_adaptive,
+                 "fast: grow smooth-radius and normal-radius linearly with depth beyond reference-depth-m "
+                 "(Kinect noise grows with z^2)")
+      ->capture_default_str();
+  app.add_option(name("reference-depth-m"), p.reference_depth_m,
+                 "fast: metres up to which the depth-adaptive windows keep their pixel size")
       ->capture_default_str();
   app.add_option(name("voxel-leaf"), p.voxel_leaf, "paper: VoxelGrid leaf size, metres (0 = off)")->capture_default_str();
   app.add_option(name("mls-radius"), p.mls_radius, "paper: MovingLeastSquares search radius, metres")
@@ -133,19 +153,27 @@ void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const 
   // Smoothing across continuous surfaces only: a neighbour joins the mean
   // when its depth is within discontinuity * z, so object edges stay sharp.
   std::vector<float> zs = z;
-  const int k = params_.smooth_radius;
+  const int k0 = params_.smooth_radius;
   const float disc = static_cast<float>(params_.discontinuity);
-  if (k > 0) {
+  const float ref = params_.depth_adaptive ? static_cast<float>(params_.reference_depth_m) : 0.f;
+  if (k0 > 0) {
     for (int r = 0; r < gh; ++r) {
       for (int c = 0; c < gw; ++c) {
         const float z0 = z[r * gw + c];
         if (!std::isfinite(z0)) continue;
+        // A grown window is sampled every `s` pixels (2 * smooth_radius + 1 samples a side):
+        // the cost stays near the fixed window's while the span follows depth.
+        const int k = adaptiveRadius(k0, z0, ref, kMaxAdaptiveSmooth);
+        const int s = std::max(1, k / k0);
+        const int ks = (k / s) * s;
         const float tol = disc * z0;
         float sum = 0;
         int n = 0;
-        for (int dr = std::max(-k, -r); dr <= k && r + dr < gh; ++dr) {
+        for (int dr = -ks; dr <= ks; dr += s) {
+          if (r + dr < 0 || r + dr >= gh) continue;
           const float* zr = &z[(r + dr) * gw];
-          for (int dc = std::max(-k, -c); dc <= k && c + dc < gw; ++dc) {
+          for (int dc = -ks; dc <= ks; dc += s) {
+            if (c + dc < 0 || c + dc >= gw) continue;
             const float zn = zr[c + dc];
             if (std::fabs(zn - z0) <= tol) {  // false for NaN
               sum += zn;
@@ -177,14 +205,16 @@ void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const 
       p.rgba = has_color ? packRgb(frame.color.at<cv::Vec3b>(r * step, c * step)) : 0x808080u;
     }
   }
-  computeOrganizedNormals(*out.cloud, params_.normal_radius, params_.discontinuity);
+  computeOrganizedNormals(*out.cloud, params_.normal_radius, params_.discontinuity, ref);
 }
 
-void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity) {
+void computeOrganizedNormals(Cloud& cloud, int radius0, double discontinuity, double reference_depth) {
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const float disc = static_cast<float>(discontinuity);
   auto at = [&](int c, int r) -> const CloudPoint& { return cloud.points[r * w + c]; };
   // The farthest neighbour up to `radius` away along (dc, dr) on the same surface as p.
+  const float ref = static_cast<float>(reference_depth);
+  int radius = radius0;
   auto reach = [&](const CloudPoint& p, int c, int r, int dc, int dr) -> const CloudPoint* {
     for (int s = radius; s >= 1; --s) {
       const int cc = c + dc * s, rr = r + dr * s;
@@ -199,6 +229,7 @@ void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity) {
       CloudPoint& p = cloud.points[r * w + c];
       p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
       if (!finitePoint(p)) continue;
+      radius = adaptiveRadius(radius0, p.z, ref, std::max(radius0, kMaxAdaptiveNormal));
       const CloudPoint* right = reach(p, c, r, 1, 0);
       const CloudPoint* left = reach(p, c, r, -1, 0);
       const CloudPoint* down = reach(p, c, r, 0, 1);

@@ -48,6 +48,13 @@ struct CloudFilterParams {
   int smooth_radius = 1;         ///< grid pixels of the depth smoothing window half-size; 0 = off
   double discontinuity = 0.03;   ///< depth jump, as a fraction of depth, that separates two surfaces
   int normal_radius = 2;         ///< grid pixels between the points whose difference spans a tangent
+  /// Grow smooth_radius and normal_radius with depth beyond reference_depth_m:
+  /// a point at z > reference uses round(radius * z / reference) (capped at 10
+  /// and 20), so the windows stay about fixed in metres where Kinect noise
+  /// (~z^2) would otherwise break far surfaces up. A grown smoothing window is
+  /// sampled every radius/smooth_radius pixels (same cost). Off: fixed pixel windows.
+  bool depth_adaptive = false;
+  double reference_depth_m = 2.0;  ///< metres up to which the windows are unchanged
   // paper mode
   double voxel_leaf = 0.01;      ///< metres, VoxelGrid leaf size; 0 = no voxel filter
   double mls_radius = 0.03;      ///< metres, MovingLeastSquares search radius
@@ -88,6 +95,8 @@ class CloudFilter {
 /// Fills normals of an organized cloud from grid neighbours `radius` apart,
 /// skipping neighbours across a depth jump larger than `discontinuity` * z.
 /// Normals point toward the camera; NaN where no tangent pair exists.
-void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity);
+/// With reference_depth > 0 (metres) a point at z beyond it uses
+/// round(radius * z / reference_depth) grid pixels (at most 20).
+void computeOrganizedNormals(Cloud& cloud, int radius, double discontinuity, double reference_depth = 0);
 
 }  // namespace rgbd

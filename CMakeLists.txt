@@ -20,7 +20,10 @@ if(RGBD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(RGBD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -fno-sanitize=vptr: GCC's vptr check fires on LCM's pointer-to-member call in
+  # lcm-cpp-impl.hpp (cb_func) for every delivered message, with ASan silent: the
+  # check misreads member-pointer calls (as in GCC bug 70035), it is not our object.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)

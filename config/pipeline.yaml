@@ -3,11 +3,13 @@
 # misses the first frames. {log_dir} is the run's output folder.
 private_network: auto   # auto: a private network namespace unless an LCM URL is configured
 log_dir: out/pipeline
-restart_delay_s: 0.5
+restart_delay_s: 0.2   # seconds before a module that died is started again
 stop_timeout_s: 3.0
 modules:
   - name: lcm-logger
-    command: [lcm-logger, --quiet, "{log_dir}/pipeline.lcmlog"]
+    # Everything but RGBD_CLOUD (1.1 MB a frame, ~33 MB/s at 30 Hz; the cloud-filter
+    # makes it again from the logged frames). For every channel drop the two flags.
+    command: [lcm-logger, --quiet, --invert-channels, --channel=RGBD_CLOUD, "{log_dir}/pipeline.lcmlog"]
   - name: rgbd-viewer
     command: [rgbd-viewer, --out, "{log_dir}/viewer", --every, "15"]
   - name: hog-detector

@@ -20,7 +20,7 @@ namespace {
 // viewer; the logger records only what the test reads.
 std::string pipelineYaml(const std::string& log_dir) {
   return "log_dir: " + log_dir +
-         "\nprivate_network: yes\nrestart_delay_s: 0.5\nstop_timeout_s: 3.0\nmodules:\n"
+         "\nprivate_network: yes\nrestart_delay_s: 0.2\nstop_timeout_s: 3.0\nmodules:\n"
          "  - name: lcm-logger\n    command: [lcm-logger, --quiet, -c, 'RGBD_DETECTIONS|RGBD_STATUS', '{log_dir}/run.lcmlog']\n"
          "  - name: hog-detector\n    command: [hog-detector]\n"
          "  - name: segmenter\n    command: [segmenter]\n"
@@ -88,7 +88,7 @@ TEST_P(KillOneModule, TheLauncherRestartsItTheOthersKeepRunningAndDetectionsResu
   for (const auto& st : readStatuses(logs + "/run.lcmlog")) heard |= st.msg.pid == new_pid && st.msg.module == victim;
   EXPECT_TRUE(heard) << "no heartbeat from the restarted " << victim;
   std::cout << "[ kill -9 ] " << victim << ": recovery " << recovery_s << " s (kill to first detection of a new frame; "
-            << "restart delay 0.5 s included), detection lists " << before << " before, " << after
+            << "restart delay 0.2 s included), detection lists " << before << " before, " << after
             << " of new frames in the 5 s after\n";
   EXPECT_LT(recovery_s, 5.0);
   EXPECT_GE(after, 3);

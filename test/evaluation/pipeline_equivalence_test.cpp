@@ -1,6 +1,8 @@
 // The offline evaluation and the deployed pipeline see the same thing: a
 // generated sequence played by kinect-capture (lossless: raw colour, zlib depth,
-// slow enough that nothing is dropped) through cloud-filter, segmenter and
+// slow enough that nothing is dropped) through cloud-filter (float cloud
+// encoding: the default grid encoding's int16 normals move a point across a
+// segment border now and then, e.g. a score by 5e-5), segmenter and
 // hog-detector as separate processes over udpm (in a private network namespace)
 // gives, frame by frame, the detections FrameSegmenter + HogDetector compute in
 // this process with the same configs and the detector's defaults.
@@ -78,7 +80,7 @@ TEST(PipelineEquivalence, ProcessesOverLcmGiveTheOfflineDetections) {
   const rgbd::test::CommandResult r = rgbd::test::runInPrivateNetwork(
       "export LCM_DEFAULT_URL='" + kUrl + "'\n" +
       "lcm-logger --quiet " + log + " &\nL=$!\n" +
-      bin + "/hog-detector &\nD=$!\n" + bin + "/segmenter &\nS=$!\n" + bin + "/cloud-filter &\nF=$!\nsleep 2\n" +
+      bin + "/hog-detector &\nD=$!\n" + bin + "/segmenter &\nS=$!\n" + bin + "/cloud-filter --cloud-encoding float &\nF=$!\nsleep 2\n" +
       bin + "/kinect-capture --source tum:" + seq_dir +
       " --color-encoding raw --depth-encoding zlib --speed 0.03 --stamp recorded\necho capture-exit=$?\n"
       "sleep 4\nkill -INT $F $S $D\nwait $F $S $D\necho nodes-exit=$?\nkill -INT $L\nwait $L\n");

@@ -456,37 +456,34 @@ void recordOpenNI2(const std::string& uri, const std::string& path, int frames, 
   color.start();
   const int64_t started = wallMicros();
   std::string error;
-  {
-    openni::Recorder recorder;
-    if (recorder.create(path.c_str()) != openni::STATUS_OK) {
-      error = "record: cannot create '" + path + "'";
-    } else if (recorder.attach(depth, false) != openni::STATUS_OK || recorder.attach(color, false) != openni::STATUS_OK) {
-      error = "record: cannot attach the streams";
-    } else {
-      recorder.start();
-      // start() only queues a message to the Recorder's thread, which records
-      // frames from when it has handled it: give it time, then count with a margin
-      // of one frame, so that at least `frames` pairs are in the file.
-      std::this_thread::sleep_for(std::chrono::milliseconds(150));
-      openni::VideoStream* streams[2] = {&depth, &color};
-      int depth_frames = 0;
-      openni::VideoFrameRef f;
-      while (depth_frames < frames + 1) {
-        int ready = -1;
-        if (openni::OpenNI::waitForAnyStream(streams, 2, &ready, 2000) != openni::STATUS_OK) {
-          error = "record: no frame from '" + uri + "' for 2 s";
-          break;
-        }
-        streams[ready]->readFrame(&f);
-        if (ready == 0) ++depth_frames;
-      }
-      // One more colour frame so that the last depth frame has its partner.
+  openni::Recorder recorder;
+  if (recorder.create(path.c_str()) != openni::STATUS_OK) {
+    error = "record: cannot create '" + path + "'";
+  } else if (recorder.attach(depth, false) != openni::STATUS_OK || recorder.attach(color, false) != openni::STATUS_OK) {
+    error = "record: cannot attach the streams";
+  } else {
+    recorder.start();
+    // start() only queues a message to the Recorder's thread, which records
+    // frames from when it has handled it: give it time, then count with a margin
+    // of one frame, so that at least `frames` pairs are in the file.
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    openni::VideoStream* streams[2] = {&depth, &color};
+    int depth_frames = 0;
+    openni::VideoFrameRef f;
+    while (depth_frames < frames + 1) {
       int ready = -1;
-      if (error.empty() && openni::OpenNI::waitForAnyStream(&streams[1], 1, &ready, 2000) == openni::STATUS_OK)
-        color.readFrame(&f);
-      recorder.stop();
+      if (openni::OpenNI::waitForAnyStream(streams, 2, &ready, 2000) != openni::STATUS_OK) {
+        error = "record: no frame from '" + uri + "' for 2 s";
+        break;
+      }
+      streams[ready]->readFrame(&f);
+      if (ready == 0) ++depth_frames;
     }
-    recorder.destroy();  // writes the seek tables and the end record
+    // One more colour frame so that the last depth frame has its partner.
+    int ready = -1;
+    if (error.empty() && openni::OpenNI::waitForAnyStream(&streams[1], 1, &ready, 2000) == openni::STATUS_OK)
+      color.readFrame(&f);
+    recorder.stop();
   }
   // See Impl::close: stop, let the driver threads leave, then destroy.
   const int64_t since = wallMicros() - started;
@@ -494,6 +491,11 @@ void recordOpenNI2(const std::string& uri, const std::string& path, int frames, 
   depth.stop();
   color.stop();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // The recorder goes only after the streams have stopped: Recorder::destroy locks its
+  // stream table and then each stream's recorder list, while a stream delivering a frame
+  // holds its list and waits for the table (a lock-order deadlock in OpenNI 2.2, seen
+  // about once in 30 runs when the streams still ran).
+  recorder.destroy();  // writes the seek tables and the end record
   depth.destroy();
   color.destroy();
   device.close();

@@ -34,10 +34,8 @@ cmake --build "$build" -j"$jobs" >"$build/build.log" 2>&1 || { grep -m5 -B2 -A5 
 echo "sanitize: built $build in $(( $(date +%s) - start )) s"
 (( build_only )) && exit 0
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0}
-# Open finding (docs/STACK-NOTES.md): UBSan's vptr check reports every callback of
-# lcm::LCMMHUntypedSubscription (lcm-cpp-impl.hpp:108) and halts the process; runtime
-# suppressions do not match it, and -fno-sanitize=vptr in RGBD_ASAN_FLAGS does not help (the
-# top CMakeLists.txt's -fsanitize=undefined comes later on the command line and wins).
+# UBSan's vptr check is off in the build (top CMakeLists.txt, -fno-sanitize=vptr): GCC's
+# check reports every callback of LCM's member-pointer subscription (lcm-cpp-impl.hpp:108).
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build"
 echo "sanitize: ctest, excluding '$KNOWN_PCL_ABORTS' (PCL MLS aborts under ASan inside libpcl_surface)"

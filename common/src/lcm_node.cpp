@@ -104,12 +104,12 @@ void LcmNode::noteSequence(const std::string& channel, int64_t seq) {
   last_seq_[channel] = seq;  // a smaller seq is a restarted source or a replayed log: start over
 }
 
-void LcmNode::notePublished(int64_t capture_utime) {
+void LcmNode::notePublished(int64_t capture_utime, int64_t received_utime) {
   ++counters_.published;
   ++period_published_;
   const int64_t now = nowMicros();
-  if (handling_since_ >= 0) {
-    const double ms = (now - handling_since_) / 1000.0;
+  if (received_utime >= 0) {
+    const double ms = (now - received_utime) / 1000.0;
     period_latency_sum_ms_ += ms;
     period_latency_max_ms_ = std::max(period_latency_max_ms_, ms);
     ++period_latency_n_;

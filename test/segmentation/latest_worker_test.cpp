@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "rgbd/cloud_filter/latest_worker.hpp"
+#include "rgbd/latest_worker.hpp"
 
 namespace {
 

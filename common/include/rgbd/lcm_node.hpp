@@ -79,6 +79,10 @@ class LcmNode {
   /// input being handled (if any) and the age since the message's capture time.
   template <class T>
   void publish(const std::string& channel, const T& msg);
+  /// The same for an output made off the LCM thread from an input received at
+  /// `received_utime` (handlingSince() when it was received; -1: unknown).
+  template <class T>
+  void publish(const std::string& channel, const T& msg, int64_t received_utime);
 
   /// Handles messages for up to `timeout_ms` and sends the heartbeat when due.
   void spinOnce(int timeout_ms = 50);
@@ -89,7 +93,12 @@ class LcmNode {
   static void requestStop();
 
   void countDropped(int64_t frames) { counters_.dropped += frames; }
+  /// Counts a message of `channel` as rejected (also one that validated but whose
+  /// payload cannot be used) and logs why, at most once a second per channel.
+  void reject(const std::string& channel, const std::string& reason);
   void reportError(const std::string& error);
+  /// Receipt time (us since the epoch) of the message being handled; -1 outside a handler.
+  int64_t handlingSince() const { return handling_since_; }
   void setState(int8_t state) { state_ = state; }
   const NodeCounters& counters() const { return counters_; }
   const std::string& url() const { return url_; }
@@ -98,9 +107,8 @@ class LcmNode {
   void publishStatus();
 
  private:
-  void reject(const std::string& channel, const std::string& reason);
   void noteSequence(const std::string& channel, int64_t seq);
-  void notePublished(int64_t capture_utime);
+  void notePublished(int64_t capture_utime, int64_t received_utime);
   void subscribeRaw(const std::string& channel, int queue_capacity,
                     std::function<void(const lcm::ReceiveBuffer*, const std::string&)> fn);
 
@@ -152,7 +160,16 @@ void LcmNode::publish(const std::string& channel, const T& msg) {
     reportError("publish on " + channel + " failed");
     return;
   }
-  notePublished(msg.utime);
+  notePublished(msg.utime, handling_since_);
+}
+
+template <class T>
+void LcmNode::publish(const std::string& channel, const T& msg, int64_t received_utime) {
+  if (lcm_->publish(channel, &msg) != 0) {
+    reportError("publish on " + channel + " failed");
+    return;
+  }
+  notePublished(msg.utime, received_utime);
 }
 
 }  // namespace rgbd

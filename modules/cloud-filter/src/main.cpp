@@ -6,12 +6,12 @@
 #include <map>
 
 #include "rgbd/cloud_filter/cloud_filter.hpp"
-#include "rgbd/cloud_filter/latest_worker.hpp"
 #include "rgbd/cloud_filter/point_cloud_conversion.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/frame_t.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/point_cloud_t.hpp"
+#include "rgbd/stage_runner.hpp"
 #include "rgbd/status_t.hpp"
 
 int main(int argc, char** argv) {
@@ -69,37 +69,8 @@ int main(int argc, char** argv) {
       }
       return out;
     };
-    if (!latest_only) {
-      node.subscribe<rgbd::frame_t>(
-          in_channel,
-          [&](const rgbd::frame_t& msg) {
-            try {
-              node.publish(out_channel, work(msg));
-            } catch (const std::exception& e) {
-              node.reportError(e.what());
-            }
-          },
-          queue);
-      return node.run();
-    }
-    rgbd::LatestWorker<rgbd::frame_t, rgbd::point_cloud_t> worker(work);
-    node.subscribe<rgbd::frame_t>(
-        in_channel, [&](const rgbd::frame_t& msg) {
-          if (worker.offer(msg)) node.countDropped(1);  // a newer frame came before this one was started
-        },
-        queue);
-    while (node.ok()) {
-      // Short waits while filtering: the result goes out within ~2 ms of being ready.
-      node.spinOnce(worker.busy() ? 2 : 50);
-      while (auto r = worker.takeResult()) {
-        if (r->error.empty()) {
-          node.publish(out_channel, r->out);
-        } else {
-          node.reportError(r->error);
-        }
-      }
-    }
-    return node.run();  // ok() is false: the last heartbeat and the summary line
+    return rgbd::runStage<rgbd::frame_t, rgbd::point_cloud_t>(
+        node, {in_channel, out_channel, queue, latest_only}, work);
   } catch (const std::exception& e) {
     std::cerr << "cloud-filter: " << e.what() << "\n";
     return 1;

@@ -71,8 +71,8 @@ int main(int argc, char** argv) {
         node.publish(detections_channel, rgbd::toMessage(list));
         node.setState(rgbd::status_t::STATE_OK);
       } catch (const std::exception& e) {
-        node.countDropped(1);
-        node.reportError(std::string("frame ") + std::to_string(joined->frame.seq) + ": " + e.what());
+        // A pair that validated but does not decode (or whose segments do not fit the frame).
+        node.reject(frame_channel, std::string("frame ") + std::to_string(joined->frame.seq) + ": " + e.what());
       }
     };
     // Frames wait for their segments, so their queue holds as many as the join buffer.

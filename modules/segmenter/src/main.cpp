@@ -4,13 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "rgbd/cloud_filter/latest_worker.hpp"
 #include "rgbd/cloud_filter/point_cloud_conversion.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/point_cloud_t.hpp"
 #include "rgbd/segment_list_t.hpp"
 #include "rgbd/segmenter/segmenter.hpp"
+#include "rgbd/stage_runner.hpp"
 
 int main(int argc, char** argv) {
   // Cloud-sized buffers (1-4 MB) come and go every frame; without this glibc maps
@@ -60,37 +60,8 @@ int main(int argc, char** argv) {
         throw std::runtime_error(std::string("cloud ") + std::to_string(msg.seq) + ": " + e.what());
       }
     };
-    if (!latest_only) {
-      node.subscribe<rgbd::point_cloud_t>(
-          in_channel,
-          [&](const rgbd::point_cloud_t& msg) {
-            try {
-              node.publish(out_channel, work(msg));
-            } catch (const std::exception& e) {
-              node.reportError(e.what());
-            }
-          },
-          queue);
-      return node.run();
-    }
-    rgbd::LatestWorker<rgbd::point_cloud_t, rgbd::segment_list_t> worker(work);
-    node.subscribe<rgbd::point_cloud_t>(
-        in_channel, [&](const rgbd::point_cloud_t& msg) {
-          if (worker.offer(msg)) node.countDropped(1);  // a newer cloud came before this one was started
-        },
-        queue);
-    while (node.ok()) {
-      // Short waits while segmenting: the result goes out within ~2 ms of being ready.
-      node.spinOnce(worker.busy() ? 2 : 50);
-      while (auto r = worker.takeResult()) {
-        if (r->error.empty()) {
-          node.publish(out_channel, r->out);
-        } else {
-          node.reportError(r->error);
-        }
-      }
-    }
-    return node.run();  // ok() is false: the last heartbeat and the summary line
+    return rgbd::runStage<rgbd::point_cloud_t, rgbd::segment_list_t>(
+        node, {in_channel, out_channel, queue, latest_only}, work);
   } catch (const std::exception& e) {
     std::cerr << "segmenter: " << e.what() << "\n";
     return 1;

@@ -123,7 +123,7 @@ ViewerNode::ViewerNode(LcmNode& node, ViewerNodeOptions options)
         try {
           handle(joiner_.addFrame(decodeFrame(msg)));
         } catch (const std::exception& e) {
-          node_.reportError("frame " + std::to_string(msg.seq) + ": " + e.what());
+          node_.reject(options_.frame_channel, "frame " + std::to_string(msg.seq) + ": " + e.what());
         }
       },
       options_.queue);
@@ -135,7 +135,7 @@ ViewerNode::ViewerNode(LcmNode& node, ViewerNodeOptions options)
           try {
             handle(joiner_.addSegments(fromMessage(msg)));
           } catch (const std::exception& e) {
-            node_.reportError("segments " + std::to_string(msg.seq) + ": " + e.what());
+            node_.reject(options_.segments_channel, "segments " + std::to_string(msg.seq) + ": " + e.what());
           }
         },
         options_.queue, false);

@@ -26,6 +26,7 @@ class LatestWorker {
   struct Result {
     Out out;
     std::string error;  ///< non-empty: the work threw this
+    In input;           ///< the input it came from
   };
 
   /// `work` runs on the worker thread, one input at a time.
@@ -88,6 +89,7 @@ class LatestWorker {
       } catch (const std::exception& e) {
         r.error = e.what();
       }
+      r.input = std::move(in);
       lock.lock();
       working_ = false;
       done_ = std::move(r);

@@ -4,6 +4,12 @@
 private_network: auto   # auto: a private network namespace unless an LCM URL is configured
 log_dir: out/pipeline
 restart_delay_s: 0.2   # seconds before a module that died is started again
+# A module that dies within quick_exit_s of its start (a missing model file, a busy
+# sensor) waits twice as long each time, up to restart_delay_max_s; after start_limit
+# such exits in a row (0 = never) it is given up and the launcher stops, exit code 1.
+quick_exit_s: 2.0
+restart_delay_max_s: 10.0
+start_limit: 5
 stop_timeout_s: 3.0
 modules:
   - name: lcm-logger

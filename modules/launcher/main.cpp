@@ -37,6 +37,15 @@ std::string enterPrivateNetwork() {
   return "";
 }
 
+// The last non-empty line of a module's log: usually why it exited.
+std::string lastLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last = "(empty)";
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
 std::string selfBinDir(const char* argv0) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -104,11 +113,18 @@ int main(int argc, char** argv) {
       std::cout << "  started " << p.spec.name << " (pid " << p.pid << "): " << p.argv[0] << std::endl;
 
     const int64_t start = nowMicros();
+    bool failed = false;
     int64_t next_print = start + static_cast<int64_t>(print_period * 1e6);
     while (node.ok()) {
       node.spinOnce(50);
       const int64_t now = nowMicros();
       for (const std::string& event : supervisor.poll(now)) std::cout << "rgbd-launch: " << event << std::endl;
+      if (const launcher::ProcessState* p = supervisor.givenUpRequired()) {
+        std::cerr << "rgbd-launch: " << p->spec.name << " keeps failing at start, stopping the pipeline; its log's last "
+                  << "line: " << lastLine(p->log_file) << "\n";
+        failed = true;
+        break;
+      }
       if (duration > 0 && now - start >= duration * 1e6) break;
       if (print_period > 0 && now >= next_print) {
         std::cout << "--- " << (now - start) / 1000000 << " s" << std::endl;
@@ -127,6 +143,7 @@ int main(int argc, char** argv) {
       std::cout << "  " << p.spec.name << ": " << p.last_exit << ", restarts " << p.restarts << std::endl;
     }
     if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
+    if (failed) return 1;
   } catch (const std::exception& e) {
     std::cerr << "rgbd-launch: " << e.what() << "\n";
     return 1;

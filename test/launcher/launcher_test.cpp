@@ -88,3 +88,20 @@ TEST(Launcher, MissingProgramStopsAtStartWithAReason) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("no-such-program-xyz"), std::string::npos) << r.output;
 }
+
+// A module that exits at start (here: a bad option) is retried with doubling waits,
+// then given up, and the launcher stops the pipeline with its reason and a non-zero exit.
+TEST(Launcher, ModuleFailingAtStartIsGivenUpWithItsReason) {
+  test::TempDir dir;
+  const auto pipeline = writeFile(dir, "p.yaml",
+                                  "log_dir: " + dir.str() + "/logs\nrestart_delay_s: 0.1\nstart_limit: 3\nmodules:\n"
+                                  "  - {name: broken, command: [rgbd-monitor, --no-such-option]}\n");
+  const test::CommandResult r = test::runShell(test::binDir() + "/rgbd-launch " + pipeline +
+                                               " --private-network no --lcm-url memq:// --duration 20 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("restarting in 0.1 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarting in 0.2 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 times in a row; not restarted"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("broken keeps failing at start"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no-such-option"), std::string::npos) << "the reason from its log: " << r.output;
+}

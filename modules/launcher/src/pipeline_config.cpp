@@ -30,6 +30,7 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   }
   if (!root.IsMap()) fail(path, "must be a YAML map");
   static const std::set<std::string> known = {"lcm_url", "private_network", "log_dir", "restart_delay_s",
+                                              "quick_exit_s", "restart_delay_max_s", "start_limit",
                                               "stop_timeout_s", "modules"};
   PipelineConfig c;
   try {
@@ -42,9 +43,14 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
     if (root["log_dir"]) c.log_dir = root["log_dir"].as<std::string>();
     if (root["restart_delay_s"]) c.restart_delay_s = root["restart_delay_s"].as<double>();
     if (root["stop_timeout_s"]) c.stop_timeout_s = root["stop_timeout_s"].as<double>();
+    if (root["quick_exit_s"]) c.quick_exit_s = root["quick_exit_s"].as<double>();
+    if (root["restart_delay_max_s"]) c.restart_delay_max_s = root["restart_delay_max_s"].as<double>();
+    if (root["start_limit"]) c.start_limit = root["start_limit"].as<int>();
     if (c.private_network != "auto" && c.private_network != "yes" && c.private_network != "no")
       fail(path, "private_network must be auto, yes or no, not '" + c.private_network + "'");
     if (!(c.restart_delay_s >= 0) || !(c.stop_timeout_s > 0)) fail(path, "restart_delay_s and stop_timeout_s must be positive");
+    if (!(c.quick_exit_s >= 0) || !(c.restart_delay_max_s >= c.restart_delay_s) || c.start_limit < 0)
+      fail(path, "quick_exit_s and start_limit must be >= 0, restart_delay_max_s >= restart_delay_s");
     const YAML::Node modules = root["modules"];
     if (!modules || !modules.IsSequence() || modules.size() == 0) fail(path, "'modules' must be a non-empty list");
     std::set<std::string> names;

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -27,6 +29,13 @@ std::string describeExit(int status) {
   if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
                                   strsignal(WTERMSIG(status)) + ")";
   return "stopped";
+}
+
+// "0.2", "1.6", "10": seconds as a person writes them.
+std::string formatSeconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", s);
+  return buf;
 }
 
 }  // namespace
@@ -114,9 +123,21 @@ std::vector<std::string> Supervisor::poll(int64_t) {
       if (r == p.pid) {
         p.last_exit = describeExit(status);
         p.pid = -1;
-        if (p.spec.restart) {
-          p.restart_at_utime = now + static_cast<int64_t>(config_.restart_delay_s * 1e6);
-          events.push_back(p.spec.name + " " + p.last_exit + "; restarting (log: " + p.log_file + ")");
+        const double uptime_s = (now - p.started_utime) / 1e6;
+        p.quick_exits = uptime_s < config_.quick_exit_s ? p.quick_exits + 1 : 0;
+        if (p.spec.restart && config_.start_limit > 0 && p.quick_exits >= config_.start_limit) {
+          p.given_up = true;
+          events.push_back(p.spec.name + " " + p.last_exit + " within " + formatSeconds(config_.quick_exit_s) +
+                           " s of its start, " + std::to_string(p.quick_exits) + " times in a row; not restarted (log: " +
+                           p.log_file + ")");
+        } else if (p.spec.restart) {
+          // Doubling waits for a module that fails at start (a missing model, a busy device):
+          // it is retried, but does not flood its log or the CPU.
+          const double delay_s = std::min(config_.restart_delay_max_s,
+                                          config_.restart_delay_s * std::pow(2.0, std::max(0, p.quick_exits - 1)));
+          p.restart_at_utime = now + static_cast<int64_t>(delay_s * 1e6);
+          events.push_back(p.spec.name + " " + p.last_exit + "; restarting in " + formatSeconds(delay_s) +
+                           " s (log: " + p.log_file + ")");
         } else {
           events.push_back(p.spec.name + " " + p.last_exit + "; not restarted (log: " + p.log_file + ")");
         }
@@ -129,6 +150,12 @@ std::vector<std::string> Supervisor::poll(int64_t) {
     }
   }
   return events;
+}
+
+const ProcessState* Supervisor::givenUpRequired() const {
+  for (const ProcessState& p : processes_)
+    if (p.given_up && p.spec.required) return &p;
+  return nullptr;
 }
 
 void Supervisor::stopAll() {

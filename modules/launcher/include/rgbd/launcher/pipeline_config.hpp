@@ -19,6 +19,12 @@ struct PipelineConfig {
   std::string private_network = "auto";  ///< auto | yes | no
   std::string log_dir = "out/run";  ///< {log_dir} in commands expands to this
   double restart_delay_s = 0.5;     ///< wait before restarting a module that died
+  /// A module that dies within quick_exit_s of its start is failing to start: each
+  /// such exit in a row doubles the wait, up to restart_delay_max_s, and after
+  /// start_limit of them in a row (0 = never) it is given up.
+  double quick_exit_s = 2.0;
+  double restart_delay_max_s = 10.0;
+  int start_limit = 5;
   double stop_timeout_s = 3.0;      ///< SIGTERM, then SIGKILL after this long
   std::vector<ModuleSpec> modules;
 };

@@ -18,6 +18,8 @@ struct ProcessState {
   int restarts = 0;
   int64_t started_utime = 0;
   int64_t restart_at_utime = 0;   ///< when to restart it (0 = not scheduled)
+  int quick_exits = 0;            ///< deaths in a row within quick_exit_s of a start
+  bool given_up = false;          ///< start_limit quick exits in a row: not restarted any more
   std::string last_exit;          ///< e.g. "killed by signal 9"
 };
 
@@ -35,6 +37,8 @@ class Supervisor {
   void stopAll();
 
   const std::vector<ProcessState>& processes() const { return processes_; }
+  /// A required module given up on (keeps failing at start), or nullptr.
+  const ProcessState* givenUpRequired() const;
   /// The program file for a command's first word ("" when not found).
   std::string resolveProgram(const std::string& name) const;
 

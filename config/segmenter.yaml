@@ -2,6 +2,8 @@
 mode: fast                  # fast: organized grid + plane removal + merging; paper: k-d tree + union-find
 distance_threshold: 0.015   # metres between joined neighbours (fast: times max(1, z^2), Kinect noise grows with z^2)
 normal_dot_threshold: 0.985 # minimum dot product of joined unit normals (0.985 ~ 10 degrees; tuned on mOSD)
+normal_reference_depth: 2.0 # fast: metres; beyond, the angle tolerance grows with z (36 deg at 7.3 m; 0 = fixed):
+                            # the far bag of seg01 (6.7-7.9 m) fell apart into pieces below min_points
 lab_threshold: 40           # maximum CIE76 Lab distance (Delta E) of joined neighbours (tuned on mOSD)
 min_points: 100             # cloud points; smaller segments are dropped
 max_points: 0               # cloud points; larger segments are dropped (0 = no limit)

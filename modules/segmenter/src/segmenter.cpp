@@ -112,6 +112,8 @@ std::string SegmenterParams::problem() const {
     return "distance_threshold must be in (0, 1] metres, got " + std::to_string(distance_threshold);
   if (!std::isfinite(normal_dot_threshold) || normal_dot_threshold < -1 || normal_dot_threshold > 1)
     return "normal_dot_threshold must be in [-1, 1], got " + std::to_string(normal_dot_threshold);
+  if (!std::isfinite(normal_reference_depth) || normal_reference_depth < 0 || normal_reference_depth > 20)
+    return "normal_reference_depth must be in [0, 20] metres (0 = off), got " + std::to_string(normal_reference_depth);
   if (!pos(lab_threshold) || lab_threshold > 400) return "lab_threshold must be in (0, 400], got " + std::to_string(lab_threshold);
   if (min_points < 1) return "min_points must be >= 1, got " + std::to_string(min_points);
   if (max_points < 0 || (max_points > 0 && max_points < min_points))
@@ -140,6 +142,9 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("distance-threshold"), p.distance_threshold,
                  "metres between joined neighbours (fast: times max(1, z^2))")->capture_default_str();
   app.add_option(name("normal-dot-threshold"), p.normal_dot_threshold, "minimum dot product of joined normals")
+      ->capture_default_str();
+  app.add_option(name("normal-reference-depth"), p.normal_reference_depth,
+                 "fast: metres beyond which the normal angle tolerance grows with depth (0 = fixed)")
       ->capture_default_str();
   app.add_option(name("lab-threshold"), p.lab_threshold, "maximum CIE76 Lab distance of joined neighbours")
       ->capture_default_str();
@@ -307,6 +312,23 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
   const float min_dot = static_cast<float>(params_.normal_dot_threshold);
   const float lab2 = static_cast<float>(params_.lab_threshold * params_.lab_threshold);
   const float dist = static_cast<float>(params_.distance_threshold);
+  // Beyond normal_reference_depth the angle tolerance grows with z (capped at 60
+  // degrees): at 7 m the quantised depth turns normals by tens of degrees between
+  // neighbours, and a bag there fell apart into pieces below min_points. A table
+  // in 5 cm steps keeps acos/cos out of the loop.
+  const float zref = static_cast<float>(params_.normal_reference_depth);
+  std::vector<float> dot_by_z;
+  if (zref > 0) {
+    const double angle0 = std::acos(std::clamp(params_.normal_dot_threshold, -1.0, 1.0));
+    for (int k = 0; k <= 400; ++k) {
+      const double z = 0.05 * k;
+      dot_by_z.push_back(static_cast<float>(std::cos(std::min(angle0 * std::max(1.0, z / zref), M_PI / 3))));
+    }
+  }
+  auto minDotAt = [&](float z) {
+    if (dot_by_z.empty() || !(z > zref)) return min_dot;
+    return dot_by_z[std::min<size_t>(dot_by_z.size() - 1, static_cast<size_t>(z * 20.0f))];
+  };
   // Close in space; or, on a surface seen at a grazing angle (grid neighbours
   // far apart in depth), up to kGrazing times farther when each point lies on
   // the other's tangent plane. An occlusion edge fails both: the points are
@@ -330,7 +352,8 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
       for (int j : {c + 1 < w ? i + 1 : -1, r + 1 < h ? i + w : -1}) {
         if (j < 0 || !usable[j]) continue;
         const CloudPoint& q = cloud.points[j];
-        if (continuous(p, q) && normalsAgree(p, q, min_dot) && labDistance2(lab[i], lab[j]) < lab2) sets.unite(i, j);
+        if (continuous(p, q) && normalsAgree(p, q, minDotAt(p.z)) && labDistance2(lab[i], lab[j]) < lab2)
+          sets.unite(i, j);
       }
     }
   }

@@ -87,11 +87,12 @@ void BackgroundStats::finish() {
       if (dy == 0 && dx < 0) continue;
       const int i = index(dx, dy);
       gamma_[i] = sums_[i] / static_cast<double>(blocks_);
-      gamma_[index(-dx, -dy)] = gamma_[i].transpose();
+      // Gamma(-d) = Gamma(d)^T; for d = 0 that would assign a matrix its own transpose (aliasing).
+      if (dx != 0 || dy != 0) gamma_[index(-dx, -dy)] = gamma_[i].transpose();
     }
   // Gamma(0) must be symmetric; the sums make it so up to rounding.
   Eigen::MatrixXd& g0 = gamma_[index(0, 0)];
-  g0 = 0.5 * (g0 + g0.transpose());
+  g0 = (0.5 * (g0 + g0.transpose())).eval();  // eval: the right side reads g0 transposed
 }
 
 Eigen::MatrixXd BackgroundStats::gamma(int dx, int dy) const {

@@ -69,6 +69,14 @@ TEST(Evaluation, Table1FractionsPerMethodAndSequence) {
   EXPECT_TRUE(j["ap"].is_object());
   const std::string md = t.toMarkdown();
   EXPECT_NE(md.find("| multi-scale | 0.75 | 0.00 |"), std::string::npos) << md;
+
+  // A sequence without labels has no fraction: "-" in Markdown, left out of the mean.
+  b.beginSequence("seq-empty");
+  b.addFrame(l, {});
+  const rgbd::Table1 te = b.table();
+  EXPECT_EQ(te.labelled_frames.at("seq-empty"), 0);
+  EXPECT_DOUBLE_EQ(te.meanFraction("multi-scale"), 0.75 / 2);
+  EXPECT_NE(te.toMarkdown().find("| multi-scale | 0.75 | 0.00 | - | 0.38 |"), std::string::npos) << te.toMarkdown();
 }
 
 }  // namespace

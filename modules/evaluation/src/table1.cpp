@@ -239,20 +239,29 @@ std::string Table1::toMarkdown() const {
     for (size_t i = 0; i <= sequences.size(); ++i) o << "---|";
     o << "\n";
   };
+  // A sequence without a labelled frame (seg13-empty) has no fraction or AP: "-", not 0.
+  auto cell = [&](const std::map<std::string, std::map<std::string, double>>& table, const std::string& m,
+                  const std::string& s) {
+    if (labelled_frames.at(s) > 0) {
+      o << " " << table.at(m).at(s) << " |";
+    } else {
+      o << " - |";
+    }
+  };
   o << "Fraction of labelled frames whose best detection's centre lies in a labelled box "
-       "(ARL-TN-0474 Table 1 layout).\n\n";
+       "(ARL-TN-0474 Table 1 layout; mean over the sequences with labels).\n\n";
   header("mean");
   o << std::fixed << std::setprecision(2);
   for (const std::string& m : methods) {
     o << "| " << m << " |";
-    for (const std::string& s : sequences) o << " " << fraction.at(m).at(s) << " |";
+    for (const std::string& s : sequences) cell(fraction, m, s);
     o << " " << meanFraction(m) << " |\n";
   }
   o << "\nAverage precision over every scored hypothesis (after NMS), centre criterion:\n\n";
   header("-");
   for (const std::string& m : methods) {
     o << "| " << m << " |";
-    for (const std::string& s : sequences) o << " " << ap.at(m).at(s) << " |";
+    for (const std::string& s : sequences) cell(ap, m, s);
     o << " - |\n";
   }
   o << "\nAverage precision, PASCAL VOC (IoU >= " << voc_iou << ", all-point), per sequence and pooled ("
@@ -260,7 +269,7 @@ std::string Table1::toMarkdown() const {
   header("all");
   for (const std::string& m : methods) {
     o << "| " << m << " |";
-    for (const std::string& s : sequences) o << " " << voc_ap.at(m).at(s) << " |";
+    for (const std::string& s : sequences) cell(voc_ap, m, s);
     o << " " << voc_ap_all.at(m) << " |\n";
   }
   o << "\nFrames (labelled / total):";

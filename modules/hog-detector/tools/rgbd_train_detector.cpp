@@ -120,7 +120,8 @@ std::vector<int> parseInts(const std::string& s) {
 
 // The whitened-hog detector as hog-detector runs it (HogDetector, NMS, threshold) on sequence folders.
 int evaluate(const std::string& model_path, const std::string& terms, double threshold,
-             const std::vector<std::string>& dirs, const rgbd::FrameSegmenterParams& segmenter_params, int min_side) {
+             const std::vector<std::string>& dirs, const rgbd::FrameSegmenterParams& segmenter_params, int min_side,
+             bool per_frame) {
   if (dirs.empty()) throw std::invalid_argument("--evaluate needs sequence folders");
   rgbd::DetectorParams params;
   params.methods = {rgbd::DetectionMethod::kWhitenedHog};
@@ -149,6 +150,22 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
       labels.empty() ? ++bagless : ++labelled;
       for (const rgbd::Detection& d : list.detections)
         if (!centreIn(d.box, labels)) ++fp;  // every reported hypothesis outside the labels
+      if (per_frame) {
+        // The best hypothesis, and the best one on the bag: how far the threshold is from each.
+        const rgbd::Detection* on_bag = nullptr;
+        for (const rgbd::Detection& d : list.detections)
+          if (centreIn(d.box, labels) && (!on_bag || d.score > on_bag->score)) on_bag = &d;
+        std::printf("  %s frame %zu: best ", seq.name().c_str(), i);
+        if (list.best < 0) {
+          std::printf("none");
+        } else {
+          const rgbd::Detection& b = list.detections[list.best];
+          std::printf("p %.3f z %.1f at %d,%d %dx%d%s", b.score, b.hog_score, b.box.x, b.box.y, b.box.width,
+                      b.box.height, centreIn(b.box, labels) ? " (bag)" : "");
+        }
+        if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->hog_score);
+        std::printf("\n");
+      }
       if (list.best < 0) continue;
       const bool ok = centreIn(list.detections[list.best].box, labels);
       if (!labels.empty() && ok) ++correct;
@@ -246,6 +263,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--evaluate-threshold", evaluate_threshold, "--evaluate: threshold (< 0 = the model's)")
       ->capture_default_str();
+  bool per_frame = false;
+  app.add_flag("--per-frame", per_frame, "--evaluate: also print each frame's best hypothesis and the best one on the bag");
   app.add_option("sequences", evaluate_dirs, "--evaluate: sequence folders (labels.csv; a frame without a label has "
                                              "no bag)")
       ->check(CLI::ExistingDirectory);
@@ -259,7 +278,7 @@ int main(int argc, char** argv) {
   if (!evaluate_model.empty()) {
     try {
       return evaluate(evaluate_model, evaluate_terms, evaluate_threshold, evaluate_dirs, segmenter_options.load(),
-                      min_segment_side);
+                      min_segment_side, per_frame);
     } catch (const std::exception& e) {
       std::cerr << "rgbd-train-detector: " << e.what() << "\n";
       return 1;

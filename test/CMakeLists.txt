@@ -26,8 +26,14 @@ function(rgbd_add_test)
     set(serial TRUE)
   endif()
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${serial}
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial}
                SKIP_REGULAR_EXPRESSION "\\\\[  SKIPPED \\\\]")
+  # LABELS go on afterwards, from a file ctest reads after the discovered tests: through
+  # gtest_discover_tests' PROPERTIES a second label would be read as a property name.
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${ARG_NAME}_labels.cmake)
+  file(WRITE ${labels_file}
+       "if(${ARG_NAME}_TESTS)\n  set_tests_properties(\${${ARG_NAME}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
 
 set(RGBD_TEST_DIRS "" CACHE STRING "Only these test folders (empty = all)")

@@ -2,6 +2,9 @@
 // scenes built here, the model file, and the trained default model on generated scenes.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <filesystem>
@@ -247,7 +250,8 @@ TEST(WhitenedHog, ThresholdGivesNoDetectionOnAnEmptyScene) {
 }
 
 TEST(WhitenedHog, ModelFileRoundTrip) {
-  const w::Model m = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3));
+  w::Model m = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3));
+  for (auto& c : m.combiners) c.margin_weight = 0.75;
   rgbd::test::TempDir dir;
   const std::string path = dir.str() + "/m.json";
   m.save(path);
@@ -260,9 +264,45 @@ TEST(WhitenedHog, ModelFileRoundTrip) {
   EXPECT_LT((back.background_mean - m.background_mean).norm(), 1e-12);
   EXPECT_EQ(back.combiners.size(), 7u);
   EXPECT_EQ(back.combiner(w::kAllTerms).bias, -8.0);
+  EXPECT_EQ(back.combiner(w::kAllTerms).margin_weight, 0.75);
+  // A model from before the margin term (no margin_weight key) loads with weight 0.
+  nlohmann::json old_format = m.toJson();
+  for (auto& c : old_format["combiners"]) c.erase("margin_weight");
+  std::ofstream(dir.str() + "/old.json") << old_format.dump();
+  EXPECT_EQ(w::Model::load(dir.str() + "/old.json").combiner(w::kAllTerms).margin_weight, 0.0);
   // Same scores from the reloaded model.
   const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 8);
   EXPECT_EQ(w::Scorer(m).hogTerm(img, {40, 40, 80, 90}).hog, w::Scorer(back).hogTerm(img, {40, 40, 80, 90}).hog);
+}
+
+// The frame context: a window's z against the best of the frame's other objects (windows
+// overlapping it by IoU >= 0.3 are the same object cut another way and do not count).
+TEST(WhitenedHog, FrameMarginsAgainstTheOtherObjects) {
+  const std::vector<cv::Rect> boxes{{100, 100, 100, 100}, {110, 110, 100, 100}, {400, 100, 50, 50}};
+  const std::vector<double> m = w::frameMargins(boxes, {10.0, 9.0, 4.0});
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_DOUBLE_EQ(m[0], 6.0);   // 10 - 4: the overlapping 9 is itself
+  EXPECT_DOUBLE_EQ(m[1], 5.0);   // 9 - 4
+  EXPECT_DOUBLE_EQ(m[2], -6.0);  // 4 - 10
+  EXPECT_DOUBLE_EQ(w::frameMargins({{0, 0, 10, 10}}, {3.0})[0], 3.0);  // alone: against a blank window (0)
+  EXPECT_DOUBLE_EQ(w::frameMargins({{0, 0, 10, 10}}, {50.0})[0], w::kMarginClamp);
+  EXPECT_TRUE(w::frameMargins({}, {}).empty());
+}
+
+// Thresholds are compared as logits: two bags at logits 20 and 21 are one float p (1.0f).
+TEST(WhitenedHog, ThresholdNearOneIsComparedInLogits) {
+  w::Combiner c;
+  c.terms = w::kHogTerm;
+  c.weights = {1, 0, 0};
+  c.margin_weight = 0.5;
+  EXPECT_DOUBLE_EQ(c.logit(18.0, 0, 0, 4.0), 20.0);
+  EXPECT_EQ(static_cast<float>(c.probability(18.0, 0, 0, 4.0)), static_cast<float>(c.probability(19.0, 0, 0, 4.0)));
+  const double t = 1.0 / (1.0 + std::exp(-20.5));
+  EXPECT_NEAR(w::logitOf(t), 20.5, 1e-4);
+  EXPECT_LT(c.logit(18.0, 0, 0, 4.0), w::logitOf(t));
+  EXPECT_GT(c.logit(19.0, 0, 0, 4.0), w::logitOf(t));
+  EXPECT_EQ(w::logitOf(1.0), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(w::logitOf(0.0), -std::numeric_limits<double>::infinity());
 }
 
 TEST(WhitenedHog, BadModelFilesAreRefusedNamingTheFile) {

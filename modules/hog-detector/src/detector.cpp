@@ -93,12 +93,12 @@ double HogDetector::whitenedThreshold() const {
 std::vector<Detection> HogDetector::whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation) {
   if (!scorer_) throw std::logic_error("detector: whitened-hog needs a model (setModel)");
   std::vector<Detection> out;
-  const double threshold = whitenedThreshold();
+  const double threshold_logit = whitened::logitOf(whitenedThreshold());
   std::map<int, const Segment*> by_id;
   for (const Segment& s : segmentation.segments) by_id[s.id] = &s;
   for (const whitened::SegmentScore& s : scorer_->score(color, segmentation)) {
     ++stats_.hypotheses;
-    if (s.probability < threshold) continue;  // the learned threshold: a frame may have no detection
+    if (s.logit < threshold_logit) continue;  // the learned threshold: a frame may have no detection
     Detection d;
     d.segment_id = s.segment_id;
     d.method = DetectionMethod::kWhitenedHog;

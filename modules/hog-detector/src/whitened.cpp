@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -149,12 +150,40 @@ int colourBin(const cv::Vec3b& lab) {
   return (l * kColourBinsA + chroma(lab[1], kColourBinsA)) * kColourBinsB + chroma(lab[2], kColourBinsB);
 }
 
-double Combiner::probability(double hog, double shape, double colour) const {
-  double t = bias;
+double Combiner::logit(double hog, double shape, double colour, double margin) const {
+  double t = bias + margin_weight * margin;
   if (terms & kHogTerm) t += weights[0] * hog;
   if (terms & kShapeTerm) t += weights[1] * shape;
   if (terms & kColourTerm) t += weights[2] * colour;
-  return 1.0 / (1.0 + std::exp(-t));
+  return t;
+}
+
+double Combiner::probability(double hog, double shape, double colour, double margin) const {
+  return 1.0 / (1.0 + std::exp(-logit(hog, shape, colour, margin)));
+}
+
+double logitOf(double p) {
+  if (!(p > 0)) return -std::numeric_limits<double>::infinity();
+  if (!(p < 1)) return std::numeric_limits<double>::infinity();
+  return std::log(p / (1.0 - p));
+}
+
+std::vector<double> frameMargins(const std::vector<cv::Rect>& boxes, const std::vector<double>& z) {
+  std::vector<double> out(boxes.size(), 0.0);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    double rival = 0;  // no rival: as a blank window (z ~ 0)
+    bool any = false;
+    for (size_t j = 0; j < boxes.size(); ++j) {
+      if (j == i) continue;
+      const double inter = (boxes[i] & boxes[j]).area();
+      const double uni = static_cast<double>(boxes[i].area()) + boxes[j].area() - inter;
+      if (uni > 0 && inter / uni >= kMarginIou) continue;  // the same object, cut another way
+      if (!any || z[j] > rival) rival = z[j];
+      any = true;
+    }
+    out[i] = std::clamp(z[i] - rival, -kMarginClamp, kMarginClamp);
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- model file
@@ -200,6 +229,7 @@ nlohmann::json Model::toJson() const {
   j["colour_llr"] = colour_llr;
   for (const Combiner& c : combiners)
     j["combiners"].push_back({{"terms", termsName(c.terms)}, {"weights", c.weights}, {"bias", c.bias},
+                              {"margin_weight", c.margin_weight},
                               {"threshold", c.threshold}, {"train_recall", c.train_recall},
                               {"train_fp_per_frame", c.train_fp_per_frame}});
   j["training"] = training;
@@ -267,6 +297,8 @@ Model Model::fromJson(const nlohmann::json& j, const std::string& file) {
       cb.weights = key(c, "weights", file).get<std::array<double, 3>>();
       cb.bias = key(c, "bias", file).get<double>();
       cb.threshold = key(c, "threshold", file).get<double>();
+      cb.margin_weight = c.value("margin_weight", 0.0);  // absent in models before the margin term
+      if (!std::isfinite(cb.margin_weight)) bad(file, "margin_weight must be finite");
       cb.train_recall = c.value("train_recall", 0.0);
       cb.train_fp_per_frame = c.value("train_fp_per_frame", 0.0);
       m.combiners.push_back(cb);
@@ -438,8 +470,18 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
       }
       s.colour = n > 0 ? static_cast<float>(sum / n) : 0.0f;
     }
-    s.probability = static_cast<float>(combiner_.probability(s.hog, s.shape, s.colour));
     out.push_back(s);
+  }
+  // The frame context needs every segment's z first.
+  std::vector<cv::Rect> boxes;
+  std::vector<double> z;
+  for (const SegmentScore& s : out) boxes.push_back(s.box), z.push_back(s.hog);
+  const std::vector<double> margins = frameMargins(boxes, z);
+  for (size_t i = 0; i < out.size(); ++i) {
+    SegmentScore& s = out[i];
+    s.margin = (terms_ & kHogTerm) ? static_cast<float>(margins[i]) : 0.0f;
+    s.logit = combiner_.logit(s.hog, s.shape, s.colour, s.margin);
+    s.probability = static_cast<float>(1.0 / (1.0 + std::exp(-s.logit)));
   }
   return out;
 }

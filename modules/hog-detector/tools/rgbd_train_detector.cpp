@@ -34,11 +34,14 @@ namespace w = rgbd::whitened;
 
 namespace {
 
+constexpr double kNoScore = 1e300;  // a logit beyond any frame's
+
 struct SegmentSample {
   int frame = 0;
   bool positive = false, negative = false;  // for the terms; neither = ambiguous (partly a bag)
   bool window_in_label = false;             // the Table 1 criterion for the hypothesis window
-  double hog = 0, shape = 0, colour = 0;
+  cv::Rect box;                             // the window
+  double hog = 0, shape = 0, colour = 0, margin = 0;
   std::array<double, 4> shape_features{};
   std::vector<int> hist;
 };
@@ -164,6 +167,10 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
                       b.box.height, centreIn(b.box, labels) ? " (bag)" : "");
         }
         if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->hog_score);
+        std::vector<float> zs;
+        for (const rgbd::Detection& d : list.detections) zs.push_back(d.hog_score);
+        std::sort(zs.rbegin(), zs.rend());
+        if (zs.size() > 1) std::printf("; z 2nd %.1f, median %.1f of %zu", zs[1], zs[zs.size() / 2], zs.size());
         std::printf("\n");
       }
       if (list.best < 0) continue;
@@ -242,6 +249,16 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--lambda", lambda_factor, "Regulariser: lambda = this x the mean variance of a HOG value")
+      ->capture_default_str();
+  double max_fp_rate = -1;
+  app.add_option("--max-fp-rate", max_fp_rate,
+                 "Threshold choice: the most correct calibration frames with at most this many false positives per "
+                 "frame without a bag (< 0: --fp-weight's trade-off instead)")
+      ->capture_default_str();
+  double margin_weight = -1;
+  app.add_option("--margin-weight", margin_weight,
+                 "Weight of a segment's margin over its frame's other segments in the combiner (< 0: searched, "
+                 "0 to 3, on the calibration frames)")
       ->capture_default_str();
   app.add_option("--fp-weight", fp_weight,
                  "Threshold choice maximises correct frames - this x false positives on the calibration frames")
@@ -463,6 +480,7 @@ int main(int argc, char** argv) {
             SegmentSample smp;
             smp.frame = fi;
             smp.hog = s.hog;
+            smp.box = s.box;
             smp.window_in_label = centreIn(s.box, labels);
             double best_iou = 0;
             for (const cv::Rect& l : labels) best_iou = std::max(best_iou, iouOf(sg.bbox, l));
@@ -516,6 +534,18 @@ int main(int argc, char** argv) {
       s.colour = n > 0 ? sum / n : 0;
     }
 
+    // The frame context of each segment (Combiner::margin_weight): its z against its frame's others.
+    for (size_t first = 0; first < samples.size();) {
+      size_t last = first;
+      while (last < samples.size() && samples[last].frame == samples[first].frame) ++last;
+      std::vector<cv::Rect> boxes;
+      std::vector<double> z;
+      for (size_t i = first; i < last; ++i) boxes.push_back(samples[i].box), z.push_back(samples[i].hog);
+      const std::vector<double> m = w::frameMargins(boxes, z);
+      for (size_t i = first; i < last; ++i) samples[i].margin = m[i - first];
+      first = last;
+    }
+
     // Combiners: one logistic regression and threshold per subset of terms.
     nlohmann::json subsets = nlohmann::json::array();
     model.combiners.clear();
@@ -540,52 +570,71 @@ int main(int argc, char** argv) {
       cb.bias = beta[0];
       for (size_t c = 0; c < cols.size(); ++c) cb.weights[cols[c]] = beta[c + 1];
       // Each frame's best hypothesis (what Table 1 scores); the threshold keeps the most
-      // correct frames minus fp_weight x false positives.
-      std::vector<double> best(frame_info.size(), -1);
-      std::vector<bool> best_ok(frame_info.size(), false);
-      for (const auto& s : samples) {
-        const double p = cb.probability(s.hog, s.shape, s.colour);
-        if (p > best[s.frame]) {
-          best[s.frame] = p;
-          best_ok[s.frame] = s.window_in_label;
-        }
-      }
-      std::vector<double> cand;
-      for (double b : best)
-        if (b >= 0) cand.push_back(b);
-      cand.push_back(1.0 + 1e-9);
-      std::sort(cand.begin(), cand.end());
-      double best_j = -1e18, best_t = 1.0;
+      // correct frames minus fp_weight x false positives. The margin weight (0 for subsets
+      // without the HOG term) is searched on the same objective: the logistic fit above sees
+      // segments one at a time, the weight is about frames.
+      double best_j = -1e18, best_t = 1.0, best_wm = 0;
       int best_correct = 0, best_fp = 0, best_fp_bagless = 0;
-      for (size_t c = 0; c < cand.size(); ++c) {
-        int correct = 0, fp = 0, fp_bagless = 0;
-        for (size_t f = 0; f < frame_info.size(); ++f) {
-          if (best[f] < cand[c]) continue;
-          if (frame_info[f].labelled && best_ok[f]) ++correct;
-          else {
-            ++fp;
-            if (!frame_info[f].labelled) ++fp_bagless;
+      const int margin_steps = (terms & w::kHogTerm) && margin_weight < 0 ? 12 : 0;
+      for (int step = 0; step <= margin_steps; ++step) {
+        w::Combiner trial = cb;
+        trial.margin_weight = margin_weight >= 0 && (terms & w::kHogTerm) ? margin_weight : 0.25 * step;
+        std::vector<double> best(frame_info.size(), -kNoScore);
+        std::vector<bool> best_ok(frame_info.size(), false);
+        for (const auto& s : samples) {
+          const double p = trial.logit(s.hog, s.shape, s.colour, s.margin);  // logits: p saturates near 1
+          if (p > best[s.frame]) {
+            best[s.frame] = p;
+            best_ok[s.frame] = s.window_in_label;
           }
         }
-        const double j = correct - fp_weight * fp;
-        if (j > best_j) {  // ascending candidates: ties keep the lower threshold (more recall)
-          best_j = j;
-          // Halfway to the next lower frame score, a margin for unseen frames.
-          best_t = c > 0 ? 0.5 * (cand[c] + cand[c - 1]) : cand[c] * 0.5;
-          best_correct = correct;
-          best_fp = fp;
-          best_fp_bagless = fp_bagless;
+        std::vector<double> cand;
+        for (double b : best)
+          if (b > -kNoScore) cand.push_back(b);
+        cand.push_back(kNoScore);  // above every frame: no detection at all
+        std::sort(cand.begin(), cand.end());
+        double step_j = -1e18;
+        for (size_t c = 0; c < cand.size(); ++c) {
+          int correct = 0, fp = 0, fp_bagless = 0;
+          for (size_t f = 0; f < frame_info.size(); ++f) {
+            if (best[f] < cand[c]) continue;
+            if (frame_info[f].labelled && best_ok[f]) ++correct;
+            else {
+              ++fp;
+              if (!frame_info[f].labelled) ++fp_bagless;
+            }
+          }
+          // With --max-fp-rate: the most correct frames within that many false positives per
+          // frame without a bag (fewer false positives break ties); else correct - fp_weight x fp.
+          const double j = max_fp_rate >= 0
+                               ? (fp_bagless <= max_fp_rate * bagless ? correct - 1e-3 * fp : -1e9 - fp)
+                               : correct - fp_weight * fp;
+          step_j = std::max(step_j, j);
+          if (j > best_j) {  // ascending candidates and weights: ties keep the lower threshold and weight
+            best_j = j;
+            // Halfway (in logits) to the next lower frame score, a margin for unseen frames.
+            const double t = c == 0 ? cand[0] - 1.0 : c + 1 == cand.size() ? cand[c - 1] + 1.0 : 0.5 * (cand[c] + cand[c - 1]);
+            best_t = 1.0 / (1.0 + std::exp(-t));
+            best_wm = trial.margin_weight;
+            best_correct = correct;
+            best_fp = fp;
+            best_fp_bagless = fp_bagless;
+          }
         }
+        spdlog::debug("terms {}: margin weight {:.2f}: best correct - fp_weight x fp {:.1f}", w::termsName(terms),
+                      trial.margin_weight, step_j);
       }
+      cb.margin_weight = best_wm;
       cb.threshold = best_t;
       cb.train_recall = labelled > 0 ? static_cast<double>(best_correct) / labelled : 0;
       cb.train_fp_per_frame = bagless > 0 ? static_cast<double>(best_fp_bagless) / bagless : 0;
       model.combiners.push_back(cb);
       subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best_correct}, {"false_positives", best_fp},
                          {"false_positives_bagless", best_fp_bagless}});
-      spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} bias {:.3f}; threshold {:.3f}: {}/{} "
-                   "frames correct, {} false positives ({} in {} frames without a bag)",
-                   w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.bias, cb.threshold,
+      spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} margin {:.2f} bias {:.3f}; threshold {:.3f}: "
+                   "{}/{} frames correct, {} false positives ({} in {} frames without a bag)",
+                   w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.margin_weight, cb.bias,
+                   cb.threshold,
                    best_correct, labelled, best_fp, best_fp_bagless, bagless);
     }
     model.training = {{"tool", "rgbd-train-detector"},

@@ -108,8 +108,24 @@ struct Combiner {
   double bias = 0;
   double threshold = 0.5;                   ///< on p: hypotheses below it are not reported
   double train_recall = 0, train_fp_per_frame = 0;  ///< on the calibration frames
-  double probability(double hog, double shape, double colour) const;
+  /// Frame context: the logit gains margin_weight x the segment's margin, its z minus the best z
+  /// of the frame's other segments (boxes overlapping it by IoU < kMarginIou), clamped to
+  /// +-kMarginClamp. A bag stands out of its frame; in a room without one the best segment
+  /// has rivals (chair backs and seats score alike). 0 = the segment alone (older models).
+  double margin_weight = 0;
+  /// bias + the weighted terms: thresholds are compared here, where p = sigmoid(logit) near 1
+  /// (bags scoring 20 and more) still differ.
+  double logit(double hog, double shape, double colour, double margin = 0) const;
+  double probability(double hog, double shape, double colour, double margin = 0) const;
 };
+
+/// log(p / (1 - p)): -inf for p <= 0, +inf for p >= 1.
+double logitOf(double p);
+
+inline constexpr double kMarginIou = 0.3, kMarginClamp = 10.0;
+/// Per window, its z minus the best z of the windows that overlap it by IoU < kMarginIou
+/// (against 0, a blank window's z, when there is none), clamped to +-kMarginClamp.
+std::vector<double> frameMargins(const std::vector<cv::Rect>& boxes, const std::vector<double>& z);
 
 struct Model {
   int window_cells = 8;                 ///< canonical window: window_cells x window_cells cells of 8 px
@@ -152,7 +168,9 @@ struct SegmentScore {
   float box_scale = 1.0f;
   cv::Rect box;           ///< the window in frame pixels
   float shape = 0, colour = 0;
+  float margin = 0;       ///< z minus the best z of the frame's other segments (see Combiner)
   float probability = 0;  ///< the combiner's output
+  double logit = -1e300;  ///< the same before the sigmoid (for the threshold)
 };
 
 /// Scores the segments of a frame with a model.

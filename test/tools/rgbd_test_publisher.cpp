@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "rgbd/config.hpp"
+#include "rgbd/label_codec.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "test_messages.hpp"
 #include <opencv2/imgcodecs.hpp>
@@ -106,8 +107,11 @@ Mutators<segment_list_t> segmentMutators() {
           [](segment_list_t& m) { m.seq = -2; },
           [](segment_list_t& m) { m.frame_width = 0; },
           [](segment_list_t& m) {  // a label value that is no segment's id
-            uint16_t v = 9;
-            std::memcpy(m.label_data.data() + 2 * (5 * m.label_width + 3), &v, 2);
+            // Through the codec: the labels may be zlib-compressed (writing into the raw
+            // layout overran the compressed buffer: ASan, heap-buffer-overflow).
+            cv::Mat labels = decodeLabels(m);
+            labels.at<uint16_t>(5, 3) = 9;
+            encodeLabels(labels, m.label_step, 1, m);
           }};
 }
 

@@ -42,9 +42,14 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:detect_stack
 # UBSan's vptr check is off in the build (top CMakeLists.txt, -fno-sanitize=vptr): GCC's
 # check reports every callback of LCM's member-pointer subscription (lcm-cpp-impl.hpp:108).
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Tests that pace a pipeline by wall time slow it down this much (instrumented modules
+# take ~4x longer a frame; test/robustness/two_hosts_test.cpp).
+export RGBD_TEST_SLOWDOWN=${RGBD_TEST_SLOWDOWN:-4}
 cd "$build"
 echo "sanitize: ctest, excluding '$KNOWN_PCL_ABORTS' (PCL MLS aborts under ASan inside libpcl_surface; SlowDetector's rates)"
+set +e  # a failing ctest must still reach the summary below
 ctest --output-on-failure -j2 -E "$KNOWN_PCL_ABORTS" "$@" 2>&1 | tee "$build/ctest.log"
 rc=${PIPESTATUS[0]}
+set -e
 echo "sanitize: ctest exit $rc; sanitizer reports in the output: $(grep -c -E 'ERROR: (Address|Undefined)Sanitizer|runtime error:' "$build/ctest.log" || true)"
 exit "$rc"

@@ -5,6 +5,9 @@
 // machine (one private namespace, ttl=0) for every frame both runs processed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <iostream>
 
 #include "robustness_support.hpp"
@@ -17,11 +20,15 @@ namespace {
 constexpr int kFrames = 24;
 const std::string kTwoHostUrl = "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304";
 
-// A fifth of the recorded 30 Hz, so that a loaded machine drops few frames; recorded
-// capture times, so both runs publish the same frames bit for bit.
+// A fifth of the recorded 30 Hz, so that a loaded machine drops few frames (and
+// $RGBD_TEST_SLOWDOWN times slower still: scripts/sanitize.sh sets 4, instrumented
+// modules take ~4x longer a frame); recorded capture times, so both runs publish the
+// same frames bit for bit.
 std::string capture(const std::string& seq) {
-  return bin("kinect-capture") + " --source tum:" + seq +
-         " --color-encoding raw --depth-encoding zlib --stamp recorded --speed 0.2 > /dev/null 2>&1\n";
+  double slowdown = 1.0;
+  if (const char* s = std::getenv("RGBD_TEST_SLOWDOWN")) slowdown = std::max(1.0, std::atof(s));
+  return bin("kinect-capture") + " --source tum:" + seq + " --color-encoding raw --depth-encoding zlib --stamp recorded " +
+         "--speed " + std::to_string(0.2 / slowdown) + " > /dev/null 2>&1\n";
 }
 
 std::string consumers(const std::string& log) {

@@ -50,6 +50,63 @@ struct FrameInfo {
   bool labelled = false;
 };
 
+/// A threshold on the frames' best hypotheses and what it gives on the calibration frames.
+struct ThresholdChoice {
+  double objective = -1e18;
+  double threshold = 1.0;  ///< on p
+  double margin_weight = 0;
+  int correct = 0, fp = 0, fp_bagless = 0;
+};
+
+// The threshold for combiner `c` over each frame's best hypothesis (what Table 1 scores),
+// compared as logits (p saturates near 1). Objective: with max_fp_rate >= 0 the most correct
+// frames within that many false positives per frame without a bag (fewer false positives
+// break ties), else correct - fp_weight x false positives. Ties keep the lower threshold.
+ThresholdChoice chooseThreshold(const w::Combiner& c, const std::vector<SegmentSample>& samples,
+                                const std::vector<FrameInfo>& frames, int bagless, double fp_weight,
+                                double max_fp_rate) {
+  std::vector<double> best(frames.size(), -kNoScore);
+  std::vector<bool> best_ok(frames.size(), false);
+  for (const auto& s : samples) {
+    const double l = c.logit(s.hog, s.shape, s.colour, s.margin);
+    if (l > best[s.frame]) {
+      best[s.frame] = l;
+      best_ok[s.frame] = s.window_in_label;
+    }
+  }
+  std::vector<double> cand;
+  for (double b : best)
+    if (b > -kNoScore) cand.push_back(b);
+  cand.push_back(kNoScore);  // above every frame: no detection at all
+  std::sort(cand.begin(), cand.end());
+  ThresholdChoice out;
+  out.margin_weight = c.margin_weight;
+  for (size_t k = 0; k < cand.size(); ++k) {
+    int correct = 0, fp = 0, fp_bagless = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      if (best[f] < cand[k]) continue;
+      if (frames[f].labelled && best_ok[f]) {
+        ++correct;
+      } else {
+        ++fp;
+        if (!frames[f].labelled) ++fp_bagless;
+      }
+    }
+    const double j = max_fp_rate >= 0 ? (fp_bagless <= max_fp_rate * bagless ? correct - 1e-3 * fp : -1e9 - fp)
+                                      : correct - fp_weight * fp;
+    if (j > out.objective) {
+      // Halfway (in logits) to the next lower frame score, a margin for unseen frames.
+      const double t = k == 0 ? cand[0] - 1.0 : k + 1 == cand.size() ? cand[k - 1] + 1.0 : 0.5 * (cand[k] + cand[k - 1]);
+      out.objective = j;
+      out.threshold = 1.0 / (1.0 + std::exp(-t));
+      out.correct = correct;
+      out.fp = fp;
+      out.fp_bagless = fp_bagless;
+    }
+  }
+  return out;
+}
+
 double iouOf(const cv::Rect& a, const cv::Rect& b) {
   const double i = (a & b).area();
   const double u = static_cast<double>(a.area()) + b.area() - i;
@@ -569,73 +626,29 @@ int main(int argc, char** argv) {
       cb.terms = terms;
       cb.bias = beta[0];
       for (size_t c = 0; c < cols.size(); ++c) cb.weights[cols[c]] = beta[c + 1];
-      // Each frame's best hypothesis (what Table 1 scores); the threshold keeps the most
-      // correct frames minus fp_weight x false positives. The margin weight (0 for subsets
-      // without the HOG term) is searched on the same objective: the logistic fit above sees
-      // segments one at a time, the weight is about frames.
-      double best_j = -1e18, best_t = 1.0, best_wm = 0;
-      int best_correct = 0, best_fp = 0, best_fp_bagless = 0;
+      // The margin weight (0 for subsets without the HOG term) is searched with the threshold,
+      // on the frames: the logistic fit above sees segments one at a time.
+      ThresholdChoice best;
       const int margin_steps = (terms & w::kHogTerm) && margin_weight < 0 ? 12 : 0;
       for (int step = 0; step <= margin_steps; ++step) {
         w::Combiner trial = cb;
         trial.margin_weight = margin_weight >= 0 && (terms & w::kHogTerm) ? margin_weight : 0.25 * step;
-        std::vector<double> best(frame_info.size(), -kNoScore);
-        std::vector<bool> best_ok(frame_info.size(), false);
-        for (const auto& s : samples) {
-          const double p = trial.logit(s.hog, s.shape, s.colour, s.margin);  // logits: p saturates near 1
-          if (p > best[s.frame]) {
-            best[s.frame] = p;
-            best_ok[s.frame] = s.window_in_label;
-          }
-        }
-        std::vector<double> cand;
-        for (double b : best)
-          if (b > -kNoScore) cand.push_back(b);
-        cand.push_back(kNoScore);  // above every frame: no detection at all
-        std::sort(cand.begin(), cand.end());
-        double step_j = -1e18;
-        for (size_t c = 0; c < cand.size(); ++c) {
-          int correct = 0, fp = 0, fp_bagless = 0;
-          for (size_t f = 0; f < frame_info.size(); ++f) {
-            if (best[f] < cand[c]) continue;
-            if (frame_info[f].labelled && best_ok[f]) ++correct;
-            else {
-              ++fp;
-              if (!frame_info[f].labelled) ++fp_bagless;
-            }
-          }
-          // With --max-fp-rate: the most correct frames within that many false positives per
-          // frame without a bag (fewer false positives break ties); else correct - fp_weight x fp.
-          const double j = max_fp_rate >= 0
-                               ? (fp_bagless <= max_fp_rate * bagless ? correct - 1e-3 * fp : -1e9 - fp)
-                               : correct - fp_weight * fp;
-          step_j = std::max(step_j, j);
-          if (j > best_j) {  // ascending candidates and weights: ties keep the lower threshold and weight
-            best_j = j;
-            // Halfway (in logits) to the next lower frame score, a margin for unseen frames.
-            const double t = c == 0 ? cand[0] - 1.0 : c + 1 == cand.size() ? cand[c - 1] + 1.0 : 0.5 * (cand[c] + cand[c - 1]);
-            best_t = 1.0 / (1.0 + std::exp(-t));
-            best_wm = trial.margin_weight;
-            best_correct = correct;
-            best_fp = fp;
-            best_fp_bagless = fp_bagless;
-          }
-        }
-        spdlog::debug("terms {}: margin weight {:.2f}: best correct - fp_weight x fp {:.1f}", w::termsName(terms),
-                      trial.margin_weight, step_j);
+        const ThresholdChoice c = chooseThreshold(trial, samples, frame_info, bagless, fp_weight, max_fp_rate);
+        spdlog::debug("terms {}: margin weight {:.2f}: objective {:.1f}", w::termsName(terms), trial.margin_weight,
+                      c.objective);
+        if (c.objective > best.objective) best = c;  // ascending weights: ties keep the lower one
       }
-      cb.margin_weight = best_wm;
-      cb.threshold = best_t;
-      cb.train_recall = labelled > 0 ? static_cast<double>(best_correct) / labelled : 0;
-      cb.train_fp_per_frame = bagless > 0 ? static_cast<double>(best_fp_bagless) / bagless : 0;
+      cb.margin_weight = best.margin_weight;
+      cb.threshold = best.threshold;
+      cb.train_recall = labelled > 0 ? static_cast<double>(best.correct) / labelled : 0;
+      cb.train_fp_per_frame = bagless > 0 ? static_cast<double>(best.fp_bagless) / bagless : 0;
       model.combiners.push_back(cb);
-      subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best_correct}, {"false_positives", best_fp},
-                         {"false_positives_bagless", best_fp_bagless}});
+      subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best.correct}, {"false_positives", best.fp},
+                         {"false_positives_bagless", best.fp_bagless}});
       spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} margin {:.2f} bias {:.3f}; threshold {:.3f}: "
                    "{}/{} frames correct, {} false positives ({} in {} frames without a bag)",
                    w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.margin_weight, cb.bias,
-                   cb.threshold,
-                   best_correct, labelled, best_fp, best_fp_bagless, bagless);
+                   cb.threshold, best.correct, labelled, best.fp, best.fp_bagless, bagless);
     }
     model.training = {{"tool", "rgbd-train-detector"},
                       {"template_seeds", tseeds},

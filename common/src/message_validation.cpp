@@ -195,9 +195,12 @@ std::string validate(const segment_list_t& m) {
   if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
   if (m.segment_mode != segment_list_t::MODE_FAST && m.segment_mode != segment_list_t::MODE_PAPER)
     return "unknown segment mode " + std::to_string(m.segment_mode);
-  if (m.label_step < 1) return "label_step must be >= 1, got " + std::to_string(m.label_step);
-  if (m.label_width != (m.frame_width + m.label_step - 1) / m.label_step ||
-      m.label_height != (m.frame_height + m.label_step - 1) / m.label_step)
+  // Bounded, and the rounding up in 64 bits: a step near INT32_MAX overflowed the sum and
+  // matched a negative label size (found by fuzz_messages; cv::Mat then threw on it).
+  if (m.label_step < 1 || m.label_step > kMaxImageSide)
+    return "label_step must be in 1.." + std::to_string(kMaxImageSide) + ", got " + std::to_string(m.label_step);
+  if (m.label_width != (int64_t{m.frame_width} + m.label_step - 1) / m.label_step ||
+      m.label_height != (int64_t{m.frame_height} + m.label_step - 1) / m.label_step)
     return "label image " + std::to_string(m.label_width) + "x" + std::to_string(m.label_height) +
            " does not match frame " + std::to_string(m.frame_width) + "x" + std::to_string(m.frame_height) +
            " at step " + std::to_string(m.label_step);

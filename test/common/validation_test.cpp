@@ -63,6 +63,18 @@ TEST(Validation, GoodMessagesOfEveryTypePass) {
   EXPECT_EQ(validate(makeStatus()), "");
 }
 
+// fuzz_messages found it: with a label step near INT32_MAX, frame_width + step - 1
+// overflowed and matched a negative label width, and decoding the labels threw from cv::Mat.
+TEST(Validation, HugeLabelStepIsRejected) {
+  segment_list_t m = makeSegments();
+  m.label_step = 2147483647;
+  m.label_width = static_cast<int32_t>(static_cast<uint32_t>(m.frame_width) + 2147483646u) / m.label_step;
+  m.label_height = static_cast<int32_t>(static_cast<uint32_t>(m.frame_height) + 2147483646u) / m.label_step;
+  EXPECT_NE(validate(m).find("label_step"), std::string::npos) << validate(m);
+  m.label_step = 8193;
+  EXPECT_NE(validate(m).find("label_step"), std::string::npos) << validate(m);
+}
+
 TEST(Validation, TruncatedMessagesAreRejected) {
   expectTruncationsRejected(makeFrame(64, 48, true));
   expectTruncationsRejected(makeCloud());

@@ -11,7 +11,9 @@
 #include <fstream>
 #include <iostream>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
+#include <sstream>
 
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
@@ -252,6 +254,7 @@ TEST(WhitenedHog, ThresholdGivesNoDetectionOnAnEmptyScene) {
 TEST(WhitenedHog, ModelFileRoundTrip) {
   w::Model m = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3));
   for (auto& c : m.combiners) c.margin_weight = 0.75;
+  m.blur_sigma = 1.2;
   rgbd::test::TempDir dir;
   const std::string path = dir.str() + "/m.json";
   m.save(path);
@@ -270,9 +273,45 @@ TEST(WhitenedHog, ModelFileRoundTrip) {
   for (auto& c : old_format["combiners"]) c.erase("margin_weight");
   std::ofstream(dir.str() + "/old.json") << old_format.dump();
   EXPECT_EQ(w::Model::load(dir.str() + "/old.json").combiner(w::kAllTerms).margin_weight, 0.0);
+  // And from before the blur (no blur_sigma key): no blur.
+  EXPECT_EQ(back.blur_sigma, 1.2);
+  old_format.erase("blur_sigma");
+  std::ofstream(dir.str() + "/old2.json") << old_format.dump();
+  EXPECT_EQ(w::Model::load(dir.str() + "/old2.json").blur_sigma, 0.0);
   // Same scores from the reloaded model.
   const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 8);
   EXPECT_EQ(w::Scorer(m).hogTerm(img, {40, 40, 80, 90}).hog, w::Scorer(back).hogTerm(img, {40, 40, 80, 90}).hog);
+}
+
+// The model's blur (a kernel made once, sepFilter2D) is OpenCV's Gaussian blur, and it is what
+// the scorer's HOG sees: the HOG of the blurred image, not of the raw one.
+TEST(WhitenedHog, BlurIsOpenCvsGaussianBlurBeforeTheHog) {
+  const cv::Mat img = rgbd::detector_test::texturedImage({96, 80}, 5);
+  const rgbd::hog::HogExtractor ex;
+  cv::Mat reference;
+  cv::GaussianBlur(img, reference, cv::Size(), 1.2, 1.2, cv::BORDER_REPLICATE);
+  const BlockGrid ours = w::blurredGrid(ex, img, 1.2), theirs = ex.compute(reference), raw = ex.compute(img);
+  ASSERT_EQ(ours.cols(), theirs.cols());
+  ASSERT_EQ(ours.rows(), theirs.rows());
+  auto correlation = [](const BlockGrid& a, const BlockGrid& b) {
+    std::vector<double> x, y;
+    for (int r = 0; r < a.rows(); ++r)
+      for (int c = 0; c < a.cols(); ++c)
+        for (int k = 0; k < kBlockLength; ++k) x.push_back(a.block(c, r)[k]), y.push_back(b.block(c, r)[k]);
+    const Eigen::Map<const Eigen::ArrayXd> ex(x.data(), x.size()), ey(y.data(), y.size());
+    const Eigen::ArrayXd dx = ex - ex.mean(), dy = ey - ey.mean();
+    return (dx * dy).sum() / std::sqrt((dx * dx).sum() * (dy * dy).sum());
+  };
+  // The two blurs round to 8 bits differently (one level at some pixels), which L2-Hys
+  // amplifies in weak-gradient blocks; the HOG of the raw image is far from both.
+  const double same = correlation(ours, theirs), unblurred = correlation(ours, raw);
+  std::cout << "HOG correlation with OpenCV's blur " << same << ", with no blur " << unblurred << "\n";
+  EXPECT_GT(same, 0.995);
+  EXPECT_LT(unblurred, 0.98);
+  // sigma 0 is no blur at all.
+  const BlockGrid none = w::blurredGrid(ex, img, 0.0);
+  EXPECT_EQ(std::vector<float>(none.block(3, 3), none.block(3, 3) + kBlockLength),
+            std::vector<float>(raw.block(3, 3), raw.block(3, 3) + kBlockLength));
 }
 
 // The frame context: a window's z against the best of the frame's other objects (windows
@@ -329,6 +368,9 @@ TEST(WhitenedHog, BadModelFilesAreRefusedNamingTheFile) {
   j = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3)).toJson();
   j.erase("colour_llr");
   expectRefused("nocolour.json", j.dump(), "colour_llr");
+  j = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3)).toJson();
+  j["blur_sigma"] = -1.0;
+  expectRefused("blur.json", j.dump(), "blur_sigma");
   // And through the detector, as the node and rgbd-eval construct it.
   rgbd::DetectorParams p;
   p.methods = {rgbd::DetectionMethod::kWhitenedHog};
@@ -363,14 +405,28 @@ TEST(WhitenedHog, DefaultModelOnGeneratedScenes) {
     GTEST_SKIP() << "rgbd-synth / rgbd-train-detector not built";
   rgbd::test::TempDir dir;
   const std::string src = rgbd::test::sourceDir();
+  // Rooms the model was not trained on (seeds 5 and 7; training uses 11, 12 and 21-23): the
+  // issue's target is at most 0.1 false positives per frame without a bag, over 48 frames.
   const auto r = rgbd::test::runShell(
-      bin + "/rgbd-synth --preset seg13-empty --frames 6 --seed 5 --out " + dir.str() + "/empty >/dev/null && " + bin +
-      "/rgbd-synth --preset seg09-floor --frames 6 --seed 5 --out " + dir.str() + "/floor >/dev/null && " + bin +
+      bin + "/rgbd-synth --preset seg13-empty --frames 24 --seed 5 --out " + dir.str() + "/empty5 >/dev/null && " +
+      bin + "/rgbd-synth --preset seg13-empty --frames 24 --seed 7 --out " + dir.str() + "/empty7 >/dev/null && " +
+      bin + "/rgbd-synth --preset seg09-floor --frames 6 --seed 5 --out " + dir.str() + "/floor >/dev/null && " + bin +
       "/rgbd-train-detector --filter-config " + src + "/config/cloud-filter.yaml --segmenter-config " + src +
-      "/config/segmenter.yaml --evaluate " + rgbd::defaultModelPath() + " " + dir.str() + "/empty " + dir.str() +
-      "/floor 2>&1");
+      "/config/segmenter.yaml --evaluate " + rgbd::defaultModelPath() + " " + dir.str() + "/empty5 " + dir.str() +
+      "/empty7 " + dir.str() + "/floor 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("| empty | 0 | 0.00 | 6 | 0.00 | 0.00 |"), std::string::npos) << r.output;
+  // "| all | labelled | found | bag-less frames | false positives per bag-less frame | ..."
+  const auto all = r.output.find("| all | 6 | ");
+  ASSERT_NE(all, std::string::npos) << r.output;
+  std::stringstream row(r.output.substr(all + 2));
+  std::string name, labelled, found, bagless, fp_rate;
+  std::getline(row, name, '|');
+  std::getline(row, labelled, '|');
+  std::getline(row, found, '|');
+  std::getline(row, bagless, '|');
+  std::getline(row, fp_rate, '|');
+  EXPECT_EQ(std::stoi(bagless), 48) << r.output;
+  EXPECT_LE(std::stod(fp_rate), 0.1) << r.output;
   const auto at = r.output.find("| floor | 6 | ");
   ASSERT_NE(at, std::string::npos) << r.output;
   EXPECT_GE(std::stod(r.output.substr(at + 14, 4)), 0.8) << r.output;

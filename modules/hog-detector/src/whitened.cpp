@@ -218,6 +218,7 @@ nlohmann::json Model::toJson() const {
   j["margin_cells"] = margin_cells;
   j["box_scales"] = box_scales;
   j["lambda"] = lambda;
+  j["blur_sigma"] = blur_sigma;
   j["background"]["mean"] = vec(background_mean);
   j["background"]["cov0"] = std::vector<double>(background_cov0.data(), background_cov0.data() + background_cov0.size());
   for (const Template& t : templates)
@@ -246,6 +247,8 @@ Model Model::fromJson(const nlohmann::json& j, const std::string& file) {
     m.margin_cells = key(j, "margin_cells", file).get<int>();
     m.box_scales = key(j, "box_scales", file).get<std::vector<double>>();
     m.lambda = key(j, "lambda", file).get<double>();
+    m.blur_sigma = j.value("blur_sigma", 0.0);  // absent in models before the blur
+    if (!(m.blur_sigma >= 0 && m.blur_sigma <= 8)) bad(file, "blur_sigma must be in [0, 8] pixels");
     if (m.window_cells < 3 || m.window_cells > 16) bad(file, "window_cells must be in 3..16");
     if (m.margin_cells < 0 || m.margin_cells > 8) bad(file, "margin_cells must be in 0..8");
     if (m.box_scales.empty()) bad(file, "box_scales is empty");
@@ -335,7 +338,7 @@ Model Model::load(const std::string& path) {
 // ---------------------------------------------------------------- scoring
 
 hog::BlockGrid canonicalGrid(const hog::HogExtractor& extractor, const cv::Mat& color, const cv::Rect& box,
-                             int box_cells, int margin_cells) {
+                             int box_cells, int margin_cells, double blur_sigma) {
   const int side = (box_cells + 2 * margin_cells) * kCellSize;
   const double fx = static_cast<double>(box.width) / (box_cells * kCellSize);
   const double fy = static_cast<double>(box.height) / (box_cells * kCellSize);
@@ -356,7 +359,23 @@ hog::BlockGrid canonicalGrid(const hog::HogExtractor& extractor, const cv::Mat& 
   cv::resize(color(src), part, dst, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::Mat canonical;
   cv::copyMakeBorder(part, canonical, dy0, side - dy1, dx0, side - dx1, cv::BORDER_REPLICATE);
-  return extractor.compute(canonical);
+  return blurredGrid(extractor, canonical, blur_sigma);
+}
+
+hog::BlockGrid blurredGrid(const hog::HogExtractor& extractor, const cv::Mat& image, double blur_sigma) {
+  if (!(blur_sigma > 0)) return extractor.compute(image);
+  // The kernel is made once per sigma: cv::GaussianBlur builds its bit-exact kernel in soft
+  // floating point on every call, which cost more than the HOG of a 80x80 window.
+  thread_local double kernel_sigma = -1;
+  thread_local cv::Mat kernel;
+  if (blur_sigma != kernel_sigma) {
+    const int half = std::max(1, static_cast<int>(std::ceil(3 * blur_sigma)));
+    kernel = cv::getGaussianKernel(2 * half + 1, blur_sigma, CV_32F);
+    kernel_sigma = blur_sigma;
+  }
+  cv::Mat blurred;
+  cv::sepFilter2D(image, blurred, -1, kernel, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  return extractor.compute(blurred);
 }
 
 Eigen::VectorXf windowVector(const hog::BlockGrid& grid, int bx, int by, int blocks) {
@@ -383,7 +402,7 @@ SegmentScore Scorer::hogTerm(const cv::Mat& color, const cv::Rect& box) const {
   const int blocks = model_.blocksPerSide();
   for (double s : model_.box_scales) {
     const int box_cells = std::max(model_.window_cells, static_cast<int>(std::lround(model_.window_cells * s)));
-    const hog::BlockGrid grid = canonicalGrid(extractor_, color, box, box_cells, model_.margin_cells);
+    const hog::BlockGrid grid = canonicalGrid(extractor_, color, box, box_cells, model_.margin_cells, model_.blur_sigma);
     if (grid.empty()) continue;
     const int positions = grid.cols() - blocks + 1;  // square
     const double fx = static_cast<double>(box.width) / (box_cells * kCellSize);

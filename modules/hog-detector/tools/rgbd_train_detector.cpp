@@ -107,6 +107,55 @@ ThresholdChoice chooseThreshold(const w::Combiner& c, const std::vector<SegmentS
   return out;
 }
 
+std::vector<double> grid(double from, double to, double step) {
+  std::vector<double> v;
+  for (int k = 0; from + k * step <= to + 1e-9; ++k) v.push_back(from + k * step);
+  return v;
+}
+
+/// A combination z + shape x S + colour x C + margin x m and its frame objective.
+struct Direction {
+  double shape = 0, colour = 0, margin = 0;
+  double objective = -1e18, smoothed = -1e18;
+};
+
+// Every grid point's threshold objective (chooseThreshold) on the frames; the winner has the
+// best mean objective over its 3x3x3 neighbourhood (ties: the first, smallest weights).
+Direction chooseDirection(const std::vector<double>& ws, const std::vector<double>& wc, const std::vector<double>& wm,
+                          const std::vector<SegmentSample>& samples, const std::vector<FrameInfo>& frames,
+                          int bagless, double fp_weight, double max_fp_rate) {
+  const int ns = static_cast<int>(ws.size()), nc = static_cast<int>(wc.size()), nm = static_cast<int>(wm.size());
+  std::vector<double> obj(static_cast<size_t>(ns) * nc * nm);
+  auto at = [&](int i, int j, int k) -> double& { return obj[(static_cast<size_t>(i) * nc + j) * nm + k]; };
+  for (int i = 0; i < ns; ++i)
+    for (int j = 0; j < nc; ++j)
+      for (int k = 0; k < nm; ++k) {
+        w::Combiner c;
+        c.terms = w::kAllTerms;
+        c.weights = {1.0, ws[i], wc[j]};
+        c.margin_weight = wm[k];
+        at(i, j, k) = chooseThreshold(c, samples, frames, bagless, fp_weight, max_fp_rate).objective;
+      }
+  Direction best;
+  for (int i = 0; i < ns; ++i)
+    for (int j = 0; j < nc; ++j)
+      for (int k = 0; k < nm; ++k) {
+        double sum = 0;
+        int n = 0;
+        for (int a = std::max(0, i - 1); a <= std::min(ns - 1, i + 1); ++a)
+          for (int b = std::max(0, j - 1); b <= std::min(nc - 1, j + 1); ++b)
+            for (int c = std::max(0, k - 1); c <= std::min(nm - 1, k + 1); ++c) sum += at(a, b, c), ++n;
+        if (sum / n > best.smoothed) {
+          best.smoothed = sum / n;
+          best.objective = at(i, j, k);
+          best.shape = ws[i];
+          best.colour = wc[j];
+          best.margin = wm[k];
+        }
+      }
+  return best;
+}
+
 double iouOf(const cv::Rect& a, const cv::Rect& b) {
   const double i = (a & b).area();
   const double u = static_cast<double>(a.area()) + b.area() - i;
@@ -266,7 +315,7 @@ int main(int argc, char** argv) {
   int frames = 8, clusters = 6, background_every = 8, window_cells = 8, margin_cells = 1, min_label_side = 16;
   int min_segment_side = 12;
   bool generated_templates = true, bagless_copies = true;
-  double lambda_factor = 0.01, fp_weight = 1.0;
+  double lambda_factor = 0.01, fp_weight = 1.0, blur_sigma = 1.2;
   std::vector<double> box_scales{1.0, 1.25};
   app.add_option("--out", out, "Model file to write (JSON); required unless --evaluate");
   app.add_option("--template-seeds", template_seeds,
@@ -305,6 +354,11 @@ int main(int argc, char** argv) {
   app.add_option("--box-scales", box_scales, "Box sizes searched, in windows (1 = the box is the window)")
       ->delimiter(',')
       ->capture_default_str();
+  app.add_option("--blur-sigma", blur_sigma,
+                 "Gaussian blur (pixels of the 64-px canonical window) before every HOG of the model: templates, "
+                 "background, detection (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 8.0));
   app.add_option("--lambda", lambda_factor, "Regulariser: lambda = this x the mean variance of a HOG value")
       ->capture_default_str();
   double max_fp_rate = -1;
@@ -314,8 +368,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   double margin_weight = -1;
   app.add_option("--margin-weight", margin_weight,
-                 "Weight of a segment's margin over its frame's other segments in the combiner (< 0: searched, "
-                 "0 to 3, on the calibration frames)")
+                 "Weight of a segment's margin over its frame's other segments, per unit of z (< 0: searched, 0 to 2, "
+                 "with the shape and colour weights on the calibration frames)")
       ->capture_default_str();
   app.add_option("--fp-weight", fp_weight,
                  "Threshold choice maximises correct frames - this x false positives on the calibration frames")
@@ -383,6 +437,7 @@ int main(int argc, char** argv) {
     model.window_cells = window_cells;
     model.margin_cells = margin_cells;
     model.box_scales = box_scales;
+    model.blur_sigma = blur_sigma;
     const int blocks = model.blocksPerSide();
     const rgbd::hog::HogExtractor extractor;
 
@@ -392,10 +447,10 @@ int main(int argc, char** argv) {
     std::vector<double> pos_aspect, pos_light;
     int template_frames = 0, background_frames = 0;
     auto addBackground = [&](const cv::Mat& color) {
-      bg.accumulate(extractor.compute(color));
+      bg.accumulate(w::blurredGrid(extractor, color, model.blur_sigma));
       cv::Mat half;
       cv::resize(color, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);  // coarser: larger objects' statistics
-      bg.accumulate(extractor.compute(half));
+      bg.accumulate(w::blurredGrid(extractor, half, model.blur_sigma));
       ++background_frames;
     };
     for (int seed : tseeds)
@@ -408,7 +463,7 @@ int main(int argc, char** argv) {
           if (template_frames++ % background_every == 0) addBackground(f.frame.color);
           for (const auto& l : f.labels) {
             if (std::min(l.box.width, l.box.height) < min_label_side) continue;
-            const auto grid = w::canonicalGrid(extractor, f.frame.color, l.box, window_cells, margin_cells);
+            const auto grid = w::canonicalGrid(extractor, f.frame.color, l.box, window_cells, margin_cells, model.blur_sigma);
             if (grid.empty()) continue;
             positives.push_back(w::windowVector(grid, margin_cells, margin_cells, blocks));
             pos_aspect.push_back(static_cast<double>(l.box.width) / l.box.height);
@@ -487,7 +542,7 @@ int main(int argc, char** argv) {
     for (const std::string& path : photos) {
       const rgbd::Prototype p = rgbd::loadPrototype(path);
       const auto grid = w::canonicalGrid(extractor, p.image, cv::Rect(0, 0, p.image.cols, p.image.rows), window_cells,
-                                         margin_cells);
+                                         margin_cells, model.blur_sigma);
       addTemplate("photo: " + path, w::windowVector(grid, margin_cells, margin_cells, blocks).cast<double>(), 1);
     }
     for (const auto& t : model.templates) spdlog::info("template {} (norm {:.2f})", t.name, t.norm);
@@ -559,6 +614,22 @@ int main(int argc, char** argv) {
     }
     spdlog::info("calibration: {} frames ({} without a bag), {} segments: {} bag, {} other", frame_info.size(), bagless,
                  samples.size(), npos, nneg);
+    if (const char* dump = std::getenv("RGBD_TRAIN_DUMP")) {
+      // Every calibration segment's raw terms as CSV, to study combiners outside the tool
+      // (README): the z of the HOG term, the shape features, the window and the colour bins.
+      std::FILE* f = std::fopen(dump, "w");
+      if (!f) throw std::runtime_error(std::string("RGBD_TRAIN_DUMP '") + dump + "': cannot write");
+      std::fprintf(f, "frame,labelled,positive,negative,in_label,hog,e0,e1,e2,h,x,y,w,h_px,hist\n");
+      for (const auto& s : samples) {
+        std::fprintf(f, "%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,", s.frame,
+                     frame_info[s.frame].labelled ? 1 : 0, s.positive, s.negative, s.window_in_label, s.hog,
+                     s.shape_features[0], s.shape_features[1], s.shape_features[2], s.shape_features[3], s.box.x,
+                     s.box.y, s.box.width, s.box.height);
+        for (int b = 0; b < w::kColourBins; ++b) std::fprintf(f, b ? " %d" : "%d", s.hist[b]);
+        std::fprintf(f, "\n");
+      }
+      std::fclose(f);
+    }
     if (npos < 5 || nneg < 5) throw std::runtime_error("too few bag or other segments to calibrate on");
 
     // Shape: Gaussian ratios per feature.
@@ -626,19 +697,33 @@ int main(int argc, char** argv) {
       cb.terms = terms;
       cb.bias = beta[0];
       for (size_t c = 0; c < cols.size(); ++c) cb.weights[cols[c]] = beta[c + 1];
-      // The margin weight (0 for subsets without the HOG term) is searched with the threshold,
-      // on the frames: the logistic fit above sees segments one at a time.
-      ThresholdChoice best;
-      const int margin_steps = (terms & w::kHogTerm) && margin_weight < 0 ? 12 : 0;
-      for (int step = 0; step <= margin_steps; ++step) {
-        w::Combiner trial = cb;
-        trial.margin_weight = margin_weight >= 0 && (terms & w::kHogTerm) ? margin_weight : 0.25 * step;
-        const ThresholdChoice c = chooseThreshold(trial, samples, frame_info, bagless, fp_weight, max_fp_rate);
-        spdlog::debug("terms {}: margin weight {:.2f}: objective {:.1f}", w::termsName(terms), trial.margin_weight,
-                      c.objective);
-        if (c.objective > best.objective) best = c;  // ascending weights: ties keep the lower one
+      ThresholdChoice best = chooseThreshold(cb, samples, frame_info, bagless, fp_weight, max_fp_rate);
+      if (terms & w::kHogTerm) {
+        // The fit above sees segments one at a time; Table 1 scores each frame's best segment
+        // against every other segment of the frame and against rooms without a bag. So the
+        // direction of the combination (shape, colour and margin per unit of z) is chosen on the
+        // frames instead, by the threshold objective, smoothed over neighbouring grid points so
+        // that a lucky single point does not win; then its scale and bias are refitted on the
+        // segments, so that p stays a segment probability.
+        const std::vector<double> ws = (terms & w::kShapeTerm) ? grid(0, 3, 0.25) : std::vector<double>{0};
+        const std::vector<double> wc = (terms & w::kColourTerm) ? grid(0, 6, 0.5) : std::vector<double>{0};
+        const std::vector<double> wm = margin_weight >= 0 ? std::vector<double>{margin_weight} : grid(0, 2, 0.25);
+        const Direction d = chooseDirection(ws, wc, wm, samples, frame_info, bagless, fp_weight, max_fp_rate);
+        Eigen::MatrixXd xs(train.size(), 1);
+        for (size_t i = 0; i < train.size(); ++i)
+          xs(i, 0) = train[i]->hog + d.shape * train[i]->shape + d.colour * train[i]->colour + d.margin * train[i]->margin;
+        Eigen::VectorXd ab;
+        fitLogistic(xs, y, ab);
+        if (ab[1] > 0) {
+          cb.bias = ab[0];
+          cb.weights = {ab[1], ab[1] * d.shape, ab[1] * d.colour};
+          cb.margin_weight = ab[1] * d.margin;
+          best = chooseThreshold(cb, samples, frame_info, bagless, fp_weight, max_fp_rate);
+          spdlog::info("terms {}: direction per unit of z: shape {:.2f} colour {:.2f} margin {:.2f} (objective {:.1f}, "
+                       "smoothed {:.2f})",
+                       w::termsName(terms), d.shape, d.colour, d.margin, d.objective, d.smoothed);
+        }
       }
-      cb.margin_weight = best.margin_weight;
       cb.threshold = best.threshold;
       cb.train_recall = labelled > 0 ? static_cast<double>(best.correct) / labelled : 0;
       cb.train_fp_per_frame = bagless > 0 ? static_cast<double>(best.fp_bagless) / bagless : 0;

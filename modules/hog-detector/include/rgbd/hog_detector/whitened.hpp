@@ -132,6 +132,10 @@ struct Model {
   int margin_cells = 1;                 ///< cells around the box in which the window slides
   std::vector<double> box_scales{1.0, 1.25};  ///< the box spans window_cells * s cells
   double lambda = 0;                    ///< regulariser added to Sigma's diagonal
+  /// Gaussian blur (sigma, pixels of the canonical image; 0 = none, as in models before it) before
+  /// the HOG of every canonical window and of the background frames. The Kinect's colour noise
+  /// is per pixel: on a dark bag in a dark room it makes most of the gradient energy.
+  double blur_sigma = 0;
   Eigen::VectorXd background_mean;      ///< 36: mean HOG block of the background frames
   Eigen::MatrixXd background_cov0;      ///< 36 x 36: Gamma(0, 0) (kept for inspection)
   std::vector<Template> templates;
@@ -154,9 +158,12 @@ struct Model {
 };
 
 /// The canonical image of a box: the box resized to (window_cells * s) cells square plus
-/// margin_cells on each side (outside the frame: replicated border). Returns its HOG grid.
+/// margin_cells on each side (outside the frame: replicated border), blurred by blur_sigma
+/// (Model::blur_sigma). Returns its HOG grid.
 hog::BlockGrid canonicalGrid(const hog::HogExtractor& extractor, const cv::Mat& color, const cv::Rect& box,
-                             int box_cells, int margin_cells);
+                             int box_cells, int margin_cells, double blur_sigma = 0);
+/// The HOG grid of a whole image after the model's blur (background statistics).
+hog::BlockGrid blurredGrid(const hog::HogExtractor& extractor, const cv::Mat& image, double blur_sigma);
 /// The descriptor of the window of `blocks` x `blocks` blocks at block (bx, by) (row-major blocks).
 Eigen::VectorXf windowVector(const hog::BlockGrid& grid, int bx, int by, int blocks);
 

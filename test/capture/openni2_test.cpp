@@ -88,7 +88,9 @@ TEST(OpenNI2Dummy, CapturesFramesAndShutsDownCleanly) {
       ASSERT_TRUE(source.next(f));
       expectDummyFrame(f);
       EXPECT_EQ(f.seq, i);
-      if (i > 0) EXPECT_GT(f.utime, last_utime);
+      if (i > 0) {
+        EXPECT_GT(f.utime, last_utime);
+      }
       last_utime = f.utime;
     }
   }

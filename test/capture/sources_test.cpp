@@ -283,6 +283,36 @@ TEST(BadInput, UnorganizedPcd) {
   EXPECT_NE(e.find("not organized"), std::string::npos) << e;
 }
 
+// "pcd:DIR" is the folder's .pcd files in name order; a folder without any, or a folder given
+// to the loader itself (PCL's reader spins on it for ever), is a one-line error.
+TEST(Pcd, FolderIsItsPcdFilesInNameOrder) {
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZRGBA> cloud(4, 3);
+  for (auto& p : cloud) p.x = p.y = 0.1f, p.z = 1.0f;
+  for (const char* name : {"b.pcd", "a.pcd", "c.pcd"}) {
+    cloud.front().r = static_cast<uint8_t>(name[0]);  // which file a frame came from
+    pcl::io::savePCDFileBinary(dir.str() + "/" + name, cloud);
+  }
+  std::ofstream(dir.str() + "/notes.txt") << "not a cloud\n";
+  SourceOptions o;
+  o.uri = "pcd:" + dir.str();
+  o.camera_given = true;  // 12 points are too few to estimate them
+  o.camera.fx = o.camera.fy = 525.0;
+  auto source = openSource(o);
+  std::string order;
+  RgbdFrame f;
+  while (source->next(f)) order += static_cast<char>(f.color.at<cv::Vec3b>(0, 0)[0]);
+  EXPECT_EQ(order, "abc");
+
+  TempDir empty;
+  o.uri = "pcd:" + empty.str();
+  std::string e = errorOf([&] { openSource(o); });
+  EXPECT_NE(e.find("has no .pcd file"), std::string::npos) << e;
+  e = errorOf([&] { loadPcdFrame(dir.str(), nullptr); });
+  EXPECT_NE(e.find("is not a file"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
 TEST(BadInput, UnknownScheme) {
   SourceOptions o;
   o.uri = "kinect2:0";

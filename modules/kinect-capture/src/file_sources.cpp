@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
+#include <sstream>
 
 #include "rgbd/capture/sources.hpp"
 
@@ -195,6 +196,8 @@ CameraModel estimateIntrinsics(const cv::Mat& xyz) {
 
 RgbdFrame loadPcdFrame(const std::string& path, const CameraModel* camera) {
   if (!fs::exists(path)) throw SourceError("PCD '" + path + "' does not exist");
+  // PCL's reader never returns on a folder (it spins at 100% CPU).
+  if (!fs::is_regular_file(path)) throw SourceError("PCD '" + path + "' is not a file");
   pcl::PointCloud<pcl::PointXYZRGBA> cloud;
   pcl::PCDReader reader;
   // PCL prints its own complaint to stderr; ours is the one-line reason.
@@ -269,6 +272,26 @@ RgbdFrame loadNyuFrame(const std::string& color_ppm, const std::string& depth_pg
   }
   frame.camera = sized(camera, frame.color);
   return frame;
+}
+
+std::vector<FileListSource::Item> pcdItems(const std::string& list) {
+  std::vector<FileListSource::Item> items;
+  std::stringstream ss(list);
+  std::string path;
+  while (std::getline(ss, path, ',')) {
+    if (path.empty()) continue;
+    if (!fs::is_directory(path)) {
+      items.push_back({path, "", 0});
+      continue;
+    }
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(path))
+      if (entry.is_regular_file() && entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+    if (files.empty()) throw SourceError("pcd:" + path + ": the folder has no .pcd file");
+    std::sort(files.begin(), files.end());
+    for (const std::string& f : files) items.push_back({f, "", 0});
+  }
+  return items;
 }
 
 std::vector<FileListSource::Item> findImagePairs(const std::string& dir) {

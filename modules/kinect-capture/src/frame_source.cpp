@@ -58,9 +58,7 @@ std::map<std::string, SourceFactory>& registry() {
          return std::make_unique<SequenceSource>(rest, o);
        }},
       {"pcd", [](const std::string& rest, const SourceOptions& o) -> std::unique_ptr<FrameSource> {
-         std::vector<FileListSource::Item> items;
-         for (const std::string& f : split(rest, ',')) items.push_back({f, "", 0});
-         return std::make_unique<FileListSource>(FileListSource::Kind::kPcd, items, o);
+         return std::make_unique<FileListSource>(FileListSource::Kind::kPcd, pcdItems(rest), o);
        }},
       {"pair", [](const std::string& rest, const SourceOptions& o) -> std::unique_ptr<FrameSource> {
          return std::make_unique<FileListSource>(FileListSource::Kind::kImagePair, pairItems(rest, "pair"), o);

@@ -1,5 +1,6 @@
 #include "rgbd/segmenter/frame_io.hpp"
 
+#include <filesystem>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
@@ -14,6 +15,8 @@
 namespace rgbd {
 
 RgbdFrame loadPcdFrame(const std::string& path, cv::Mat* labels) {
+  // PCL's reader never returns on a folder (it spins at 100% CPU).
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": not a file");
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   if (reader.read(path, blob) < 0) throw std::runtime_error(path + ": cannot read as a PCD file");

@@ -54,7 +54,6 @@ struct FrameInfo {
 struct ThresholdChoice {
   double objective = -1e18;
   double threshold = 1.0;  ///< on p
-  double margin_weight = 0;
   int correct = 0, fp = 0, fp_bagless = 0;
 };
 
@@ -80,7 +79,6 @@ ThresholdChoice chooseThreshold(const w::Combiner& c, const std::vector<SegmentS
   cand.push_back(kNoScore);  // above every frame: no detection at all
   std::sort(cand.begin(), cand.end());
   ThresholdChoice out;
-  out.margin_weight = c.margin_weight;
   for (size_t k = 0; k < cand.size(); ++k) {
     int correct = 0, fp = 0, fp_bagless = 0;
     for (size_t f = 0; f < frames.size(); ++f) {

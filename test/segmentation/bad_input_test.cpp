@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "rgbd/segmenter/frame_io.hpp"
 #include "rgbd/segmenter/frame_segmenter.hpp"
 #include "synthetic_scene.hpp"
 #include "test_support.hpp"
@@ -147,4 +148,11 @@ TEST(BadInput, BadConfigFilesNameTheFileAndKey) {
                                           dir.str() + "/missing.pcd 2>&1");
   EXPECT_NE(r3.exit_code, 0);
   EXPECT_NE(r3.output.find("missing.pcd"), std::string::npos) << r3.output;
+  // A folder given as a cloud (PCL's reader would spin on it for ever) is refused at once.
+  try {
+    rgbd::loadPcdFrame(dir.str());
+    ADD_FAILURE() << "a folder was read as a PCD";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a file"), std::string::npos) << e.what();
+  }
 }

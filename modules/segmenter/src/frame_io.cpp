@@ -16,7 +16,7 @@ namespace rgbd {
 
 RgbdFrame loadPcdFrame(const std::string& path, cv::Mat* labels) {
   // PCL's reader never returns on a folder (it spins at 100% CPU).
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": not a file");
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": does not exist or is not a file");
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   if (reader.read(path, blob) < 0) throw std::runtime_error(path + ": cannot read as a PCD file");

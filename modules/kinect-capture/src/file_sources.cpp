@@ -10,7 +10,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
-#include <sstream>
 
 #include "rgbd/capture/sources.hpp"
 
@@ -274,12 +273,9 @@ RgbdFrame loadNyuFrame(const std::string& color_ppm, const std::string& depth_pg
   return frame;
 }
 
-std::vector<FileListSource::Item> pcdItems(const std::string& list) {
+std::vector<FileListSource::Item> pcdItems(const std::vector<std::string>& paths) {
   std::vector<FileListSource::Item> items;
-  std::stringstream ss(list);
-  std::string path;
-  while (std::getline(ss, path, ',')) {
-    if (path.empty()) continue;
+  for (const std::string& path : paths) {
     if (!fs::is_directory(path)) {
       items.push_back({path, "", 0});
       continue;

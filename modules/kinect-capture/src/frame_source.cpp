@@ -58,7 +58,7 @@ std::map<std::string, SourceFactory>& registry() {
          return std::make_unique<SequenceSource>(rest, o);
        }},
       {"pcd", [](const std::string& rest, const SourceOptions& o) -> std::unique_ptr<FrameSource> {
-         return std::make_unique<FileListSource>(FileListSource::Kind::kPcd, pcdItems(rest), o);
+         return std::make_unique<FileListSource>(FileListSource::Kind::kPcd, pcdItems(split(rest, ',')), o);
        }},
       {"pair", [](const std::string& rest, const SourceOptions& o) -> std::unique_ptr<FrameSource> {
          return std::make_unique<FileListSource>(FileListSource::Kind::kImagePair, pairItems(rest, "pair"), o);

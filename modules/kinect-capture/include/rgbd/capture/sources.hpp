@@ -153,8 +153,8 @@ uint16_t nyuRawToMillimetres(uint16_t raw);
 /// Pairs *_rgb.EXT with *_depth.EXT in `dir`, sorted; capture times parsed from
 /// PCL grabber names (frame_20121214T142255.814212_rgb.tiff), else 0.
 std::vector<FileListSource::Item> findImagePairs(const std::string& dir);
-/// "pcd:" items: each comma-separated path, a folder standing for its *.pcd files in name order.
+/// "pcd:" items: each path, a folder standing for its *.pcd files in name order.
 /// Throws SourceError for a folder without any.
-std::vector<FileListSource::Item> pcdItems(const std::string& list);
+std::vector<FileListSource::Item> pcdItems(const std::vector<std::string>& paths);
 
 }  // namespace rgbd::capture

@@ -32,6 +32,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     target_compile_options(rgbd_synth PRIVATE -march=x86-64-v2)
   endif()
 endif()
+# No code here reads floating-point exception flags or errno: saying so lets the shading loops
+# vectorise (a select over a division, std::sqrt without its errno branch). Results are unchanged.
+target_compile_options(rgbd_synth PRIVATE -fno-trapping-math -fno-math-errno)
 
 # The project's default detector prototype: a bag of its own generated scenes
 # (the repository ships no photos). hog-detector falls back to it.

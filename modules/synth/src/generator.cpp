@@ -18,11 +18,19 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNear = 0.05f;
 
-struct Pixel {  // trivial: allocated without initialisation, the room pass fills every pixel
-  float z;
-  float b1, b2;
-  int32_t tri;   ///< triangle index, or the room face 0..5
-  int32_t mesh;  ///< -1 = room
+/// The visible surface of every pixel, as separate arrays so the room pass vectorises.
+struct GBuffer {
+  std::vector<float> z;         ///< depth along the optical axis, metres
+  std::vector<float> b1, b2;    ///< barycentrics of vertices 1 and 2 (meshes only)
+  std::vector<int32_t> tri;     ///< triangle index, or the room face 0..5
+  std::vector<int32_t> mesh;    ///< -1 = room
+  void resize(size_t n) {
+    z.resize(n);
+    b1.resize(n);
+    b2.resize(n);
+    tri.resize(n);
+    mesh.resize(n);
+  }
 };
 
 struct ClipVertex {
@@ -30,10 +38,22 @@ struct ClipVertex {
   Vec3 b;  ///< barycentric coordinates in the original triangle
 };
 
-/// Rasterises one triangle already in front of the near plane. `emit(x, y, z, bary)` is called
-/// for every covered pixel centre with perspective-correct barycentrics.
+/// A covered pixel centre: its depth, and its perspective-correct barycentrics in the screen
+/// triangle, q_i = w_i z, left unmultiplied so a fragment that fails the depth test costs nothing.
+struct Fragment {
+  float z, w0, w1, w2;
+  const std::array<Vec3, 3>* corners = nullptr;  ///< the corners' barycentrics in the original triangle, null = identity
+  Vec3 barycentric() const {
+    const float q0 = w0 * z, q1 = w1 * z, q2 = w2 * z;
+    if (!corners) return Vec3(q0, q1, q2);
+    return q0 * (*corners)[0] + q1 * (*corners)[1] + q2 * (*corners)[2];
+  }
+};
+
+/// Rasterises one triangle already in front of the near plane: `emit(x, y, fragment)` for
+/// every covered pixel centre.
 template <typename Emit>
-void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& bary, int w, int h, Emit&& emit) {
+void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>* corners, int w, int h, Emit&& emit) {
   // s[i] = (screen x, screen y, 1/z)
   const float area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) - (s[1].y() - s[0].y()) * (s[2].x() - s[0].x());
   if (std::fabs(area) < 1e-4f) return;  // slivers (e.g. at a grid's poles) cover no pixel centre reliably
@@ -75,11 +95,10 @@ void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& bar
     float e2 = A[2] * xs + B[2] * y + C[2];
     for (int x = xs; x <= xe; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
       if (e0 < 0 || e1 < 0 || e2 < 0) continue;
-      const float iz = std::clamp(e0 * s[0].z() + e1 * s[1].z() + e2 * s[2].z(), iz_lo, iz_hi);
+      const float w0 = e0 * s[0].z(), w1 = e1 * s[1].z(), w2 = e2 * s[2].z();
+      const float iz = std::clamp(w0 + w1 + w2, iz_lo, iz_hi);
       if (!(iz > 0)) continue;
-      const float z = 1.0f / iz;
-      const float q0 = e0 * s[0].z() * z, q1 = e1 * s[1].z() * z, q2 = e2 * s[2].z() * z;
-      emit(x, y, z, Vec3(q0 * bary[0] + q1 * bary[1] + q2 * bary[2]));
+      emit(x, y, Fragment{1.0f / iz, w0, w1, w2, corners});
     }
   }
 }
@@ -115,9 +134,9 @@ void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emi
       const float iz = 1.0f / q.z();
       return Vec3(v.fx * q.x() * iz + v.cx, v.fy * q.y() * iz + v.cy, iz);
     };
-    auto emitT = [&](int x, int y, float z, const Vec3& b) { emit(x, y, z, static_cast<int>(t), b); };
+    auto emitT = [&](int x, int y, const Fragment& f) { emit(x, y, static_cast<int>(t), f); };
     if (p[0].z() >= kNear && p[1].z() >= kNear && p[2].z() >= kNear) {
-      rasterTriangle({toScreen(p[0]), toScreen(p[1]), toScreen(p[2])}, unit, v.w, v.h, emitT);
+      rasterTriangle({toScreen(p[0]), toScreen(p[1]), toScreen(p[2])}, nullptr, v.w, v.h, emitT);
       continue;
     }
     if (p[0].z() < kNear && p[1].z() < kNear && p[2].z() < kNear) continue;
@@ -135,13 +154,14 @@ void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emi
         out[n++] = {a.p + f * (b.p - a.p), a.b + f * (b.b - a.b)};
       }
     }
-    for (int i = 1; i + 1 < n; ++i)
-      rasterTriangle({toScreen(out[0].p), toScreen(out[i].p), toScreen(out[i + 1].p)},
-                     {out[0].b, out[i].b, out[i + 1].b}, v.w, v.h, emitT);
+    for (int i = 1; i + 1 < n; ++i) {
+      const std::array<Vec3, 3> corners = {out[0].b, out[i].b, out[i + 1].b};
+      rasterTriangle({toScreen(out[0].p), toScreen(out[i].p), toScreen(out[i + 1].p)}, &corners, v.w, v.h, emitT);
+    }
   }
 }
 
-/// Linear radiance to 8-bit sRGB through a table.
+/// Linear radiance to 8-bit sRGB through a table, indexed by radiance * 4096 in [0, 4096].
 const std::array<uint8_t, 4097> kSrgbLut = [] {
     std::array<uint8_t, 4097> t{};
     for (int i = 0; i <= 4096; ++i) {
@@ -151,7 +171,6 @@ const std::array<uint8_t, 4097> kSrgbLut = [] {
     }
     return t;
 }();
-inline uint8_t toSrgb(float x) { return kSrgbLut[static_cast<int>(std::clamp(x, 0.0f, 1.0f) * 4096.0f)]; }
 
 }  // namespace
 
@@ -176,7 +195,6 @@ void Scene::buildShadowMap(const Vec3& d, int n) {
   shadow.texel = std::max(xmax - xmin, ymax - ymin) / n;
   shadow.inv_texel = 1.0f / shadow.texel;
   shadow.depth.assign(static_cast<size_t>(n) * n, kInf);
-  const std::array<Vec3, 3> unit = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   for (const Mesh& m : meshes) {
     if (!m.casts_shadow) continue;
     for (const auto& t : m.tri) {
@@ -191,9 +209,9 @@ void Scene::buildShadowMap(const Vec3& d, int n) {
       // 1/depth so the emitted value is the linear depth's harmonic mean (close enough at 1 cm texels).
       const float offset = 100.0f;  // keep depths positive
       for (auto& q : s) q.z() = 1.0f / (q.z() + offset);
-      rasterTriangle(s, unit, n, n, [&](int x, int y, float z, const Vec3&) {
+      rasterTriangle(s, nullptr, n, n, [&](int x, int y, const Fragment& f) {
         float& dst = shadow.depth[static_cast<size_t>(y) * n + x];
-        dst = std::min(dst, z - offset);
+        dst = std::min(dst, f.z - offset);
       });
     }
   }
@@ -239,114 +257,181 @@ SynthFrame SequenceGenerator::render(int index) const {
   view.w = cm.width;
   view.h = cm.height;
   const int w = view.w, h = view.h;
-  // Reused per thread: a fresh 6 MB buffer per frame costs page faults.
-  thread_local std::vector<Pixel> gbuf;
-  gbuf.resize(static_cast<size_t>(w) * h);
-  Pixel* g = gbuf.data();
+  const int width = w;  // a copy no lambda captures: the vectorised loops' bound, free of aliasing
+  // Reused per thread: fresh buffers per frame cost page faults.
+  thread_local GBuffer gb;
+  gb.resize(static_cast<size_t>(w) * h);
+  // The camera ray of pixel (x, y) is ray(y) + x * ray_dx, with unit camera z, so a distance
+  // along it is the depth.
+  const Vec3 ray_dx = view.r_wc.col(0) / view.fx;
+  auto rowRay = [&](int y) { return Vec3(view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f)); };
 
-  // 1. The room: the exit point of the ray from inside the box.
-  const Vec3& lo = sc.room_min;
-  const Vec3& hi = sc.room_max;
-  const Vec3 dstep = view.r_wc.col(0) / view.fx;
+  // 1. The room: the exit point of the ray from inside the box. Per axis, the distance to
+  // the wall the ray heads to, in plain loops that vectorise; then the nearest of the three.
+  const Vec3 to_hi = sc.room_max - view.eye, to_lo = sc.room_min - view.eye;
+  thread_local std::vector<float> wall_t;
+  wall_t.resize(3 * static_cast<size_t>(w));
   for (int y = 0; y < h; ++y) {
-    Vec3 d = view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f);
-    for (int x = 0; x < w; ++x, d += dstep) {
-      float best = kInf;
-      int face = 0;
-      for (int a = 0; a < 3; ++a) {
-        if (std::fabs(d[a]) < 1e-9f) continue;
-        const float t = ((d[a] > 0 ? hi[a] : lo[a]) - view.eye[a]) / d[a];
-        if (t > 0 && t < best) {
-          best = t;
-          face = 2 * a + (d[a] > 0 ? 1 : 0);
-        }
+    const Vec3 r0 = rowRay(y);
+    for (int a = 0; a < 3; ++a) {
+      const float r = r0[a], dx = ray_dx[a], hi = to_hi[a], lo = to_lo[a];
+      float* t = wall_t.data() + static_cast<size_t>(a) * w;
+      for (int x = 0; x < w; ++x) {
+        const float d = r + static_cast<float>(x) * dx;
+        const float v = (d > 0 ? hi : lo) / d;
+        t[x] = v > 0 ? v : kInf;  // parallel to the walls (or the eye on one)
       }
-      Pixel& p = g[static_cast<size_t>(y) * w + x];
-      p.z = best;  // d has unit camera z, so t is the depth
-      p.tri = face;
-      p.mesh = -1;
+    }
+    const float* t0 = wall_t.data();
+    const float* t1 = t0 + w;
+    const float* t2 = t1 + w;
+    float* zr = gb.z.data() + static_cast<size_t>(y) * w;
+    int32_t* fr = gb.tri.data() + static_cast<size_t>(y) * w;
+    int32_t* mr = gb.mesh.data() + static_cast<size_t>(y) * w;
+    const float r_x = r0.x(), r_y = r0.y(), r_z = r0.z(), dx_x = ray_dx.x(), dx_y = ray_dx.y(), dx_z = ray_dx.z();
+    for (int x = 0; x < width; ++x) {
+      const float fx = static_cast<float>(x);
+      // Face 2a + 1 is the wall at room_max[a], reached when the ray's component a is positive.
+      const int32_t f0 = r_x + fx * dx_x > 0 ? 1 : 0, f1 = r_y + fx * dx_y > 0 ? 3 : 2, f2 = r_z + fx * dx_z > 0 ? 5 : 4;
+      const float a0 = t0[x], a1 = t1[x], a2 = t2[x];
+      const float b01 = std::min(a0, a1);
+      const int32_t g01 = a1 < a0 ? f1 : f0;
+      zr[x] = std::min(b01, a2);
+      fr[x] = a2 < b01 ? f2 : g01;
+      mr[x] = -1;
     }
   }
 
   // 2. The meshes, z-buffered.
   std::vector<Vec3> cam;
   for (size_t mi = 0; mi < sc.meshes.size(); ++mi) {
-    rasterMesh(sc.meshes[mi], view, cam, [&](int x, int y, float z, int t, const Vec3& b) {
-      Pixel& p = g[static_cast<size_t>(y) * w + x];
-      if (z < p.z) {
-        p.z = z;
-        p.tri = t;
-        p.mesh = static_cast<int32_t>(mi);
-        p.b1 = b.y();
-        p.b2 = b.z();
+    rasterMesh(sc.meshes[mi], view, cam, [&](int x, int y, int t, const Fragment& f) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (f.z < gb.z[i]) {
+        const Vec3 b = f.barycentric();
+        gb.z[i] = f.z;
+        gb.tri[i] = t;
+        gb.mesh[i] = static_cast<int32_t>(mi);
+        gb.b1[i] = b.y();
+        gb.b2[i] = b.z();
       }
     });
   }
 
-  // 3. Shading, ids and ideal depth.
+  // 3. Shading, ids and ideal depth. Per row: the surface of each pixel (normal, albedo,
+  // sun), then the lamp and the tone curve in a loop that vectorises.
   SynthFrame out;
   cv::Mat color(h, w, CV_8UC3);
   cv::Mat depth(h, w, CV_32FC1);
   out.bag_ids = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
   const Lighting& L = spec_.lighting;
   const Vec3 sun_dir = sc.shadow.dir;
+  // What is constant over a room face: its inward normal, material, texture axes and the
+  // ambient and sun terms.
+  struct RoomFace {
+    Vec3 n;
+    int material, u_axis, v_axis;
+    float ambient, ns, slope;
+  };
+  RoomFace faces[6];
+  for (int f = 0; f < 6; ++f) {
+    RoomFace& rf = faces[f];
+    const int a = f / 2;
+    rf.n = Vec3::Zero();
+    rf.n[a] = (f % 2) ? -1.0f : 1.0f;
+    rf.material = a == 1 ? ((f % 2) ? sc.ceiling_material : sc.floor_material) : sc.wall_material;
+    rf.u_axis = a == 0 ? 2 : 0;
+    rf.v_axis = a == 1 ? 2 : 1;
+    rf.ambient = L.ambient * (0.7f + 0.3f * rf.n.y());
+    rf.ns = -rf.n.dot(sun_dir);
+    rf.slope = rf.ns > 0 ? std::sqrt(std::max(0.0f, 1 - rf.ns * rf.ns)) / rf.ns : 0.0f;
+  }
+  constexpr int kFloor = 2;
+  // One row of surface attributes (structure of arrays for the vectorised pass).
+  enum Attr { kPx, kPy, kPz, kNx, kNy, kNz, kAlbR, kAlbG, kAlbB, kLight, kEmissive, kAttrs };
+  thread_local std::vector<float> attr;
+  attr.resize(static_cast<size_t>(kAttrs) * w);
+  float* A[kAttrs];
+  for (int k = 0; k < kAttrs; ++k) A[k] = attr.data() + static_cast<size_t>(k) * w;
+  thread_local std::vector<int32_t> lut_index;
+  lut_index.resize(3 * static_cast<size_t>(w));
+  const bool sun_on = L.sun > 0;
   for (int y = 0; y < h; ++y) {
-    uint8_t* crow = color.ptr<uint8_t>(y);
     float* drow = depth.ptr<float>(y);
     uint8_t* brow = out.bag_ids.ptr<uint8_t>(y);
+    const Vec3 r0 = rowRay(y);
+    const size_t row = static_cast<size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      const Pixel& p = g[static_cast<size_t>(y) * w + x];
-      drow[x] = std::isfinite(p.z) ? p.z : 0.0f;
-      const Vec3 pc((x - view.cx) / view.fx * p.z, (y - view.cy) / view.fy * p.z, p.z);
-      const Vec3 P = view.r_wc * pc + view.eye;
+      const size_t i = row + x;
+      const float z = gb.z[i];
+      drow[x] = std::isfinite(z) ? z : 0.0f;
+      const Vec3 P = view.eye + z * (r0 + static_cast<float>(x) * ray_dx);
+      const int mesh = gb.mesh[i];
       Vec3 n;
       Vec2 uv;
       int mat;
-      if (p.mesh < 0) {
-        const int a = p.tri / 2;
-        n = Vec3::Zero();
-        n[a] = (p.tri % 2) ? -1.0f : 1.0f;  // inward
-        if (a == 1) {
-          uv = Vec2(P.x(), P.z());
-          mat = (p.tri % 2) ? sc.ceiling_material : sc.floor_material;
-        } else {
-          uv = a == 0 ? Vec2(P.z(), P.y()) : Vec2(P.x(), P.y());
-          mat = sc.wall_material;
-        }
+      float ambient, ns, slope;
+      if (mesh < 0) {
+        const RoomFace& rf = faces[gb.tri[i]];
+        n = rf.n;
+        uv = Vec2(P[rf.u_axis], P[rf.v_axis]);
+        mat = rf.material;
+        ambient = rf.ambient;
+        ns = rf.ns;
+        slope = rf.slope;
       } else {
-        const Mesh& m = sc.meshes[p.mesh];
-        const auto& t = m.tri[p.tri];
-        const float b0 = 1.0f - p.b1 - p.b2;
-        n = (b0 * m.nrm[t[0]] + p.b1 * m.nrm[t[1]] + p.b2 * m.nrm[t[2]]).normalized();
-        uv = b0 * m.uv[t[0]] + p.b1 * m.uv[t[1]] + p.b2 * m.uv[t[2]];
+        const Mesh& m = sc.meshes[mesh];
+        const auto& t = m.tri[gb.tri[i]];
+        const float b1 = gb.b1[i], b2 = gb.b2[i], b0 = 1.0f - b1 - b2;
+        n = b0 * m.nrm[t[0]] + b1 * m.nrm[t[1]] + b2 * m.nrm[t[2]];
+        n *= 1.0f / n.norm();
+        uv = b0 * m.uv[t[0]] + b1 * m.uv[t[1]] + b2 * m.uv[t[2]];
         if (m.double_sided && n.dot(view.eye - P) < 0) n = -n;
         mat = m.material;
         brow[x] = static_cast<uint8_t>(m.bag);
+        ambient = L.ambient * (0.7f + 0.3f * n.y());
+        ns = -n.dot(sun_dir);
+        slope = ns > 0 ? std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns : 0.0f;
       }
       const Material& M = sc.materials[mat];
       Vec3 albedo = M.colour;
       if (M.texture >= 0) albedo = albedo.cwiseProduct(sc.textures[M.texture].sample(uv.x() * M.uv_scale.x(), uv.y() * M.uv_scale.y()));
-      Vec3 radiance;
-      if (M.emissive) {
-        radiance = albedo;
-      } else {
-        float light = L.ambient * (0.7f + 0.3f * n.y());
-        const float ns = -n.dot(sun_dir);
-        if (ns > 0 && L.sun > 0) {
-          const float vis = (p.mesh < 0 && p.tri == 2) ? sc.floor_light.visibility(P.x(), P.z())
-                                                        : sc.shadow.visibility(P + 0.01f * n, std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns);
-          light += L.sun * ns * vis;
-        }
-        const Vec3 to_lamp = sc.lamp_pos - P;
-        const float d2 = to_lamp.squaredNorm();
-        const float nl = n.dot(to_lamp) / std::sqrt(d2);
-        if (nl > 0) light += L.lamp * nl / (1.0f + d2 / 9.0f);
-        radiance = albedo * (light * L.exposure);
+      float light = ambient;
+      if (ns > 0 && sun_on && !M.emissive) {
+        const float vis = (mesh < 0 && gb.tri[i] == kFloor) ? sc.floor_light.visibility(P.x(), P.z())
+                                                            : sc.shadow.visibility(P + 0.01f * n, slope);
+        light += L.sun * ns * vis;
       }
-      crow[3 * x + 0] = toSrgb(radiance.x());
-      crow[3 * x + 1] = toSrgb(radiance.y());
-      crow[3 * x + 2] = toSrgb(radiance.z());
+      A[kPx][x] = P.x();
+      A[kPy][x] = P.y();
+      A[kPz][x] = P.z();
+      A[kNx][x] = n.x();
+      A[kNy][x] = n.y();
+      A[kNz][x] = n.z();
+      A[kAlbR][x] = albedo.x();
+      A[kAlbG][x] = albedo.y();
+      A[kAlbB][x] = albedo.z();
+      A[kLight][x] = light;
+      A[kEmissive][x] = M.emissive ? 1.0f : 0.0f;
     }
+    // The lamp (Lambert, soft inverse-square fall-off 1 + d^2 / 9) and the exposure;
+    // emissive surfaces show their colour as radiance.
+    const float lx = sc.lamp_pos.x(), ly = sc.lamp_pos.y(), lz = sc.lamp_pos.z();
+    const float lamp_power = L.lamp, exposure = L.exposure;
+    int32_t* li = lut_index.data();
+    for (int x = 0; x < width; ++x) {
+      const float tx = lx - A[kPx][x], ty = ly - A[kPy][x], tz = lz - A[kPz][x];
+      const float facing = A[kNx][x] * tx + A[kNy][x] * ty + A[kNz][x] * tz;
+      const float d2 = tx * tx + ty * ty + tz * tz;
+      const float lamp = lamp_power * std::max(facing, 0.0f) / (std::sqrt(d2) * (1.0f + d2 / 9.0f));
+      const float e = A[kEmissive][x];  // 0 or 1
+      const float gain = e + (1.0f - e) * ((A[kLight][x] + lamp) * exposure);
+      li[3 * x + 0] = static_cast<int32_t>(std::min(std::max(A[kAlbR][x] * gain, 0.0f), 1.0f) * 4096.0f);
+      li[3 * x + 1] = static_cast<int32_t>(std::min(std::max(A[kAlbG][x] * gain, 0.0f), 1.0f) * 4096.0f);
+      li[3 * x + 2] = static_cast<int32_t>(std::min(std::max(A[kAlbB][x] * gain, 0.0f), 1.0f) * 4096.0f);
+    }
+    uint8_t* crow = color.ptr<uint8_t>(y);
+    for (int k = 0; k < 3 * width; ++k) crow[k] = kSrgbLut[li[k]];
   }
 
   // 4. Labels: the box of each bag's visible pixels.

@@ -104,3 +104,13 @@ TEST(KinectNoise, DeterministicAndDisabled) {
   EXPECT_GT(cv::norm(colour, copy, cv::NORM_INF), 0);
   EXPECT_THROW(model.applyDepth(cv::Mat(4, 4, CV_16UC1), 1), std::invalid_argument);
 }
+
+TEST(KinectNoise, ColourNoiseStatisticsOnFlatGrey) {
+  const KinectNoiseModel model;
+  cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(128, 128, 128));
+  model.applyColor(grey, 11);  // the blur leaves a flat image flat
+  cv::Scalar m, s;
+  cv::meanStdDev(grey.reshape(1), m, s);
+  EXPECT_NEAR(m[0], 128.0, 0.02);
+  EXPECT_NEAR(s[0], model.spec().color_sigma, 0.05);  // rounding adds 1/12 to the variance
+}

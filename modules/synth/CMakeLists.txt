@@ -23,12 +23,22 @@ if(RGBD_BUILD_BENCHMARKS)
   target_link_libraries(bench_synth PRIVATE rgbd_synth benchmark::benchmark)
 endif()
 
-# The per-pixel loops use floor/round a lot: SSE4.1 has instructions for them (x86-64-v2:
-# every x86-64 CPU since ~2009). Other architectures build with the defaults.
+# The per-pixel loops use floor/round a lot (SSE4.1 has instructions for them: x86-64-v2, every
+# x86-64 CPU since ~2009), and the shading and noise passes are written to vectorise: when the
+# machine that builds can run x86-64-v3 (AVX2, since ~2013), they are built for it, 8 floats a
+# step. -ffp-contract=off keeps FMA out, so every build renders the same bytes. Other
+# architectures build with the defaults.
 include(CheckCXXCompilerFlag)
+include(CheckCXXSourceRuns)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+                        RGBD_SYNTH_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
   check_cxx_compiler_flag(-march=x86-64-v2 RGBD_SYNTH_HAVE_X86_64_V2)
-  if(RGBD_SYNTH_HAVE_X86_64_V2)
+  if(RGBD_SYNTH_HOST_RUNS_X86_64_V3)
+    target_compile_options(rgbd_synth PRIVATE -march=x86-64-v3 -ffp-contract=off)
+  elseif(RGBD_SYNTH_HAVE_X86_64_V2)
     target_compile_options(rgbd_synth PRIVATE -march=x86-64-v2)
   endif()
 endif()

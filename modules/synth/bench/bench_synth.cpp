@@ -1,5 +1,7 @@
 // Generation time of one 640x480 frame (target: under 20 ms on one core).
 #include <benchmark/benchmark.h>
+#include <sched.h>
+
 #include <opencv2/core.hpp>
 
 #include "rgbd/synth/generator.hpp"
@@ -15,6 +17,9 @@ void BM_RenderFrame(benchmark::State& state, const char* preset) {
     benchmark::DoNotOptimize(f.frame.depth.data);
     i = (i + 1) % gen.size();
   }
+  // This machine's vCPUs run at different speeds (modules/synth/README.md, "Measured"): say
+  // which one the frames were rendered on.
+  state.counters["cpu"] = sched_getcpu();
 }
 
 void BM_BuildScene(benchmark::State& state) {

@@ -257,14 +257,13 @@ SynthFrame SequenceGenerator::render(int index) const {
   view.w = cm.width;
   view.h = cm.height;
   const int w = view.w, h = view.h;
-  const int width = w;  // a copy no lambda captures: the vectorised loops' bound, free of aliasing
   // Reused per thread: fresh buffers per frame cost page faults.
   thread_local GBuffer gb;
   gb.resize(static_cast<size_t>(w) * h);
   // The camera ray of pixel (x, y) is ray(y) + x * ray_dx, with unit camera z, so a distance
   // along it is the depth.
   const Vec3 ray_dx = view.r_wc.col(0) / view.fx;
-  auto rowRay = [&](int y) { return Vec3(view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f)); };
+  auto rowRay = [&view](int y) { return Vec3(view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f)); };
 
   // 1. The room: the exit point of the ray from inside the box. Per axis, the distance to
   // the wall the ray heads to, in plain loops that vectorise; then the nearest of the three.
@@ -289,7 +288,7 @@ SynthFrame SequenceGenerator::render(int index) const {
     int32_t* fr = gb.tri.data() + static_cast<size_t>(y) * w;
     int32_t* mr = gb.mesh.data() + static_cast<size_t>(y) * w;
     const float r_x = r0.x(), r_y = r0.y(), r_z = r0.z(), dx_x = ray_dx.x(), dx_y = ray_dx.y(), dx_z = ray_dx.z();
-    for (int x = 0; x < width; ++x) {
+    for (int x = 0; x < w; ++x) {
       const float fx = static_cast<float>(x);
       // Face 2a + 1 is the wall at room_max[a], reached when the ray's component a is positive.
       const int32_t f0 = r_x + fx * dx_x > 0 ? 1 : 0, f1 = r_y + fx * dx_y > 0 ? 3 : 2, f2 = r_z + fx * dx_z > 0 ? 5 : 4;
@@ -305,7 +304,8 @@ SynthFrame SequenceGenerator::render(int index) const {
   // 2. The meshes, z-buffered.
   std::vector<Vec3> cam;
   for (size_t mi = 0; mi < sc.meshes.size(); ++mi) {
-    rasterMesh(sc.meshes[mi], view, cam, [&](int x, int y, int t, const Fragment& f) {
+    // w by value: were its address taken, the vectorised loops could not trust their bound.
+    rasterMesh(sc.meshes[mi], view, cam, [&, w](int x, int y, int t, const Fragment& f) {
       const size_t i = static_cast<size_t>(y) * w + x;
       if (f.z < gb.z[i]) {
         const Vec3 b = f.barycentric();
@@ -419,7 +419,7 @@ SynthFrame SequenceGenerator::render(int index) const {
     const float lx = sc.lamp_pos.x(), ly = sc.lamp_pos.y(), lz = sc.lamp_pos.z();
     const float lamp_power = L.lamp, exposure = L.exposure;
     int32_t* li = lut_index.data();
-    for (int x = 0; x < width; ++x) {
+    for (int x = 0; x < w; ++x) {
       const float tx = lx - A[kPx][x], ty = ly - A[kPy][x], tz = lz - A[kPz][x];
       const float facing = A[kNx][x] * tx + A[kNy][x] * ty + A[kNz][x] * tz;
       const float d2 = tx * tx + ty * ty + tz * tz;
@@ -431,7 +431,7 @@ SynthFrame SequenceGenerator::render(int index) const {
       li[3 * x + 2] = static_cast<int32_t>(std::min(std::max(A[kAlbB][x] * gain, 0.0f), 1.0f) * 4096.0f);
     }
     uint8_t* crow = color.ptr<uint8_t>(y);
-    for (int k = 0; k < 3 * width; ++k) crow[k] = kSrgbLut[li[k]];
+    for (int k = 0; k < 3 * w; ++k) crow[k] = kSrgbLut[li[k]];
   }
 
   // 4. Labels: the box of each bag's visible pixels.

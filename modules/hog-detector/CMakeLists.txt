@@ -28,8 +28,15 @@ endif()
 # rgbd-train-detector learns the whitened-hog model from generated scenes (synth) segmented
 # by the segmenter library, so it needs both modules in the build.
 if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGBD_MODULES))
-  add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp)
-  target_link_libraries(rgbd-train-detector PRIVATE rgbd_hog_detector rgbd_segmenter rgbd_synth spdlog::spdlog)
+  # The trainer as a library (training/): it composes the detector, the segmenter and synth.
+  add_library(rgbd_detector_training
+    training/src/combiner_fit.cpp
+    training/src/trainer.cpp
+    training/src/sources.cpp)
+  target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/training/include)
+  target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_segmenter PRIVATE rgbd_synth spdlog::spdlog yaml-cpp)
+  add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp tools/train_evaluate.cpp)
+  target_link_libraries(rgbd-train-detector PRIVATE rgbd_detector_training rgbd_synth spdlog::spdlog)
   # The default model: trained by the build from the project's own generated scenes
   # (template seeds 11,12, calibration seeds 21,22,23, 8 frames per preset; the evaluation
   # suite of rgbd-synth --suite is seed 1).

@@ -9,3 +9,11 @@ rgbd_add_test(NAME hog_detector_node_test
   LIBS rgbd_hog_detector PkgConfig::LCM
   LABELS integration
   TIMEOUT 60)
+
+# The trainer's library (built with the segmenter and synth modules).
+if(TARGET rgbd_detector_training)
+  rgbd_add_test(NAME detector_training_test
+    SOURCES training_test.cpp
+    LIBS rgbd_detector_training
+    TIMEOUT 120)
+endif()

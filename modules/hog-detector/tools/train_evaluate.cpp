@@ -1,0 +1,105 @@
+// rgbd-train-detector --evaluate: the whitened-hog detector as hog-detector runs it (HogDetector,
+// NMS, threshold) on labelled sequence folders: found fraction, false positives per frame
+// without a bag, detection CPU time.
+#include "train_evaluate.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <stdexcept>
+
+#include "rgbd/hog_detector/detector.hpp"
+#include "rgbd/hog_detector/whitened.hpp"
+#include "rgbd/sequence_folder.hpp"
+
+namespace w = rgbd::whitened;
+
+namespace {
+
+bool centreIn(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
+  const double cx = box.x + box.width * 0.5, cy = box.y + box.height * 0.5;
+  for (const cv::Rect& l : labels)
+    if (cx >= l.x && cx < l.x + l.width && cy >= l.y && cy < l.y + l.height) return true;
+  return false;
+}
+
+}  // namespace
+
+// The whitened-hog detector as hog-detector runs it (HogDetector, NMS, threshold) on sequence folders.
+int evaluate(const std::string& model_path, const std::string& terms, double threshold,
+             const std::vector<std::string>& dirs, const rgbd::FrameSegmenterParams& segmenter_params, int min_side,
+             bool per_frame) {
+  if (dirs.empty()) throw std::invalid_argument("--evaluate needs sequence folders");
+  rgbd::DetectorParams params;
+  params.methods = {rgbd::DetectionMethod::kWhitenedHog};
+  params.whitened_model = model_path;
+  params.whitened_terms = w::parseTerms(terms);
+  params.whitened_threshold = threshold;
+  params.whitened_min_side_px = min_side;
+  rgbd::HogDetector detector(params);
+  rgbd::FrameSegmenter segmenter(segmenter_params);
+  int all_labelled = 0, all_correct = 0, all_bagless = 0, all_fp_bagless = 0, all_fp = 0, all_frames = 0;
+  double cpu_ms = 0;
+  std::cout << "| sequence | labelled frames | found | frames without a bag | false positives there | false "
+               "positives, all frames |\n|---|---|---|---|---|---|\n";
+  for (const std::string& dir : dirs) {
+    const rgbd::SequenceFolder seq = rgbd::SequenceFolder::open(dir);
+    int labelled = 0, correct = 0, bagless = 0, fp_bagless = 0, fp = 0;
+    for (size_t i = 0; i < seq.size(); ++i) {
+      rgbd::RgbdFrame frame = seq.load(i);
+      frame.seq = static_cast<int64_t>(i);
+      const rgbd::Segmentation seg = segmenter.compute(frame);
+      const auto c0 = std::clock();
+      const rgbd::DetectionList list = detector.detect(frame, seg);
+      cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      std::vector<cv::Rect> labels;
+      for (const auto& l : seq.labels(i)) labels.push_back(l.box);
+      labels.empty() ? ++bagless : ++labelled;
+      for (const rgbd::Detection& d : list.detections)
+        if (!centreIn(d.box, labels)) ++fp;  // every reported hypothesis outside the labels
+      if (per_frame) {
+        // The best hypothesis, and the best one on the bag: how far the threshold is from each.
+        const rgbd::Detection* on_bag = nullptr;
+        for (const rgbd::Detection& d : list.detections)
+          if (centreIn(d.box, labels) && (!on_bag || d.score > on_bag->score)) on_bag = &d;
+        std::printf("  %s frame %zu: best ", seq.name().c_str(), i);
+        if (list.best < 0) {
+          std::printf("none");
+        } else {
+          const rgbd::Detection& b = list.detections[list.best];
+          std::printf("p %.3f z %.1f at %d,%d %dx%d%s", b.score, b.hog_score, b.box.x, b.box.y, b.box.width,
+                      b.box.height, centreIn(b.box, labels) ? " (bag)" : "");
+        }
+        if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->hog_score);
+        std::vector<float> zs;
+        for (const rgbd::Detection& d : list.detections) zs.push_back(d.hog_score);
+        std::sort(zs.rbegin(), zs.rend());
+        if (zs.size() > 1) std::printf("; z 2nd %.1f, median %.1f of %zu", zs[1], zs[zs.size() / 2], zs.size());
+        std::printf("\n");
+      }
+      if (list.best < 0) continue;
+      const bool ok = centreIn(list.detections[list.best].box, labels);
+      if (!labels.empty() && ok) ++correct;
+      if (labels.empty()) ++fp_bagless;
+    }
+    std::printf("| %s | %d | %.2f | %d | %.2f | %.2f |\n", seq.name().c_str(), labelled,
+                labelled ? static_cast<double>(correct) / labelled : 0.0, bagless,
+                bagless ? static_cast<double>(fp_bagless) / bagless : 0.0,
+                seq.size() ? static_cast<double>(fp) / seq.size() : 0.0);
+    all_labelled += labelled;
+    all_correct += correct;
+    all_bagless += bagless;
+    all_fp_bagless += fp_bagless;
+    all_fp += fp;
+    all_frames += static_cast<int>(seq.size());
+  }
+  std::printf("| all | %d | %.3f | %d | %.3f | %.3f |\n", all_labelled,
+              all_labelled ? static_cast<double>(all_correct) / all_labelled : 0.0, all_bagless,
+              all_bagless ? static_cast<double>(all_fp_bagless) / all_bagless : 0.0,
+              all_frames ? static_cast<double>(all_fp) / all_frames : 0.0);
+  std::printf("whitened-hog (%s, threshold %.3f): %.2f ms CPU per frame (detection only, %d frames)\n", terms.c_str(),
+              detector.whitenedThreshold(), all_frames ? cpu_ms / all_frames : 0.0, all_frames);
+  return 0;
+}
+

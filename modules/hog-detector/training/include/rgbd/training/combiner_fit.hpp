@@ -1,0 +1,78 @@
+#pragma once
+// Fitting the whitened-hog combiners (whitened.hpp's Combiner) to calibration segments:
+// the per-frame threshold objective, the search of the combination's direction, logistic
+// regression and the shape term's Gaussian ratios. No I/O; used by Trainer (trainer.hpp).
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "rgbd/hog_detector/whitened.hpp"
+
+namespace rgbd::training {
+
+/// One scored segment of a calibration frame.
+struct SegmentSample {
+  int frame = 0;
+  bool positive = false, negative = false;  ///< for the terms; neither = ambiguous (partly a bag)
+  bool window_in_label = false;             ///< the Table 1 criterion for the hypothesis window
+  cv::Rect box;                             ///< the window
+  double hog = 0, shape = 0, colour = 0, margin = 0;
+  std::array<double, 4> shape_features{};
+  std::vector<int> hist;
+};
+
+struct FrameInfo {
+  bool labelled = false;
+  bool real = false;  ///< a real (or composite) frame, not a generated one
+};
+
+/// How a threshold is chosen over the frames' best hypotheses.
+struct ThresholdObjective {
+  double fp_weight = 1.0;     ///< objective = correct - fp_weight x false positives ...
+  double max_fp_rate = -1;    ///< ... unless >= 0: the most correct within this many fp per bag-less frame
+  /// Frames are weighted: a real frame counts this many generated ones (1 = all alike).
+  double real_weight = 1.0;
+};
+
+/// A threshold on the frames' best hypotheses and what it gives on the calibration frames.
+struct ThresholdChoice {
+  double objective = -1e18;
+  double threshold = 1.0;  ///< on p
+  int correct = 0, fp = 0, fp_bagless = 0;
+};
+
+/// The threshold for combiner `c` over each frame's best hypothesis (what Table 1 scores),
+/// compared as logits (p saturates near 1). Ties keep the lower threshold.
+ThresholdChoice chooseThreshold(const whitened::Combiner& c, const std::vector<SegmentSample>& samples,
+                                const std::vector<FrameInfo>& frames, const ThresholdObjective& objective);
+
+/// A combination z + shape x S + colour x C + margin x m and its frame objective.
+struct Direction {
+  double shape = 0, colour = 0, margin = 0;
+  double objective = -1e18, smoothed = -1e18;
+};
+
+/// Every grid point's threshold objective on the frames; the winner has the best mean
+/// objective over its 3x3x3 neighbourhood (ties: the first, smallest weights).
+Direction chooseDirection(const std::vector<double>& ws, const std::vector<double>& wc, const std::vector<double>& wm,
+                          const std::vector<SegmentSample>& samples, const std::vector<FrameInfo>& frames,
+                          const ThresholdObjective& objective);
+
+/// from, from + step, ... up to `to` (inclusive, within 1e-9).
+std::vector<double> grid(double from, double to, double step);
+
+/// Class-balanced logistic regression by Newton's method (ridge 1e-2 on the weights):
+/// beta = (bias, weights of x's columns).
+void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta);
+
+/// Gaussian ratio of a feature's finite values (sd floored at 0.05, clamp 5).
+whitened::GaussianRatio fitRatio(const std::string& name, const std::vector<double>& pos,
+                                 const std::vector<double>& neg);
+
+/// Per sample, its z against the best z of its frame's other windows (whitened::frameMargins);
+/// samples of one frame must be consecutive.
+void setFrameMargins(std::vector<SegmentSample>& samples);
+
+}  // namespace rgbd::training

@@ -1,0 +1,118 @@
+#pragma once
+// Learning the whitened-hog model (rgbd/hog_detector/whitened.hpp) in three passes, from
+// any mix of generated scenes, real frames, composites of real objects in real frames, and
+// photos; rgbd-train-detector is the command line on top of it (sources.hpp feeds it).
+//   first pass:  background frames give the HOG block mean and stationary autocovariance;
+//                labelled boxes give positive windows (generated and real kept apart);
+//   templates:   LDA templates w = (Sigma + lambda I)^-1 (mu_pos - mu_bg), mu_pos the k-means
+//                centres of each pool of positives, plus one per photo;
+//   second pass: calibration frames, segmented as the pipeline does, labelled by their boxes,
+//                give every segment's HOG term, shape features and colour histogram;
+//   third pass:  the shape and colour terms, then one combiner and threshold per subset of
+//                terms, chosen on each frame's best hypothesis (what Table 1 scores).
+// Deterministic: the same calls in the same order give the same model.
+#include <Eigen/Cholesky>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rgbd/frame_codec.hpp"
+#include "rgbd/hog_detector/prototype.hpp"
+#include "rgbd/hog_detector/whitened.hpp"
+#include "rgbd/segmentation.hpp"
+#include "rgbd/training/combiner_fit.hpp"
+
+namespace rgbd::training {
+
+struct TrainerOptions {
+  int window_cells = 8;                       ///< canonical window side, 8-px cells
+  int margin_cells = 1;                       ///< cells around a box in which the window slides
+  std::vector<double> box_scales{1.0, 1.25};  ///< box sizes searched, in windows
+  double blur_sigma = 1.2;                    ///< pixels of the canonical window (0 = none)
+  double lambda_factor = 0.01;                ///< lambda = this x the mean variance of a HOG value
+  int clusters = 6;                           ///< templates from the generated positives (k-means)
+  int real_clusters = 4;                      ///< templates from the real positives (k-means; 0 = none)
+  int min_label_side = 16;                    ///< thinner labelled boxes (pixels) are not positives
+  int min_segment_side = 12;                  ///< as hog-detector's --whitened-min-side
+  double margin_weight = -1;                  ///< < 0: searched 0..2 with the direction
+  /// Extra weight of colour pixels from photo masks (addColourExamples) against segment pixels.
+  double photo_colour_weight = 1.0;
+  ThresholdObjective objective;
+};
+
+/// Counts of what the trainer has seen (they go into the model's `training` record).
+struct TrainerCounts {
+  int background_frames = 0;
+  int generated_positives = 0, real_positives = 0;
+  int calib_frames = 0, calib_bagless = 0, calib_real_frames = 0, calib_real_bagless = 0;
+  int bag_segments = 0, other_segments = 0;
+  int64_t photo_colour_pixels = 0;
+};
+
+class Trainer {
+ public:
+  /// Throws std::invalid_argument on a window or margin outside what the model supports.
+  explicit Trainer(TrainerOptions options);
+
+  // ---- first pass
+  /// Background statistics of a whole frame (RGB) and of its half-size copy (larger objects).
+  void addBackground(const cv::Mat& color);
+  /// Positive windows of labelled boxes of a frame (RGB); boxes thinner than min_label_side are skipped.
+  /// `flip`: also the mirrored window of each box.
+  void addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip = false);
+  /// One template from a photo (the whole image is the object), after the clustered ones.
+  void addPhotoTemplate(const Prototype& photo, const std::string& name);
+
+  // ---- templates; needs the first pass. Throws std::runtime_error when a pool is too small.
+  void buildTemplates();
+
+  // ---- second pass; needs buildTemplates()
+  void addCalibrationFrame(const cv::Mat& color, const Segmentation& segmentation, const std::vector<cv::Rect>& labels,
+                           bool real);
+  /// Pixels of a photo's object (mask != 0) as extra bag colour (RGB image).
+  void addColourExamples(const cv::Mat& color, const cv::Mat& mask);
+
+  /// Every calibration segment's raw terms as CSV (frame, labels, z, shape features, window, the
+  /// colour-bin counts); throws std::runtime_error naming the file when it cannot write.
+  void writeSamples(const std::string& path) const;
+
+  // ---- third pass: the model, with `record` (how it was made) plus the counts as its training record.
+  whitened::Model finish(nlohmann::json record);
+
+  const TrainerCounts& counts() const { return counts_; }
+  /// Calibration frames added so far.
+  int calibrationFrames() const { return static_cast<int>(frames_.size()); }
+
+ private:
+  void fitTerms();
+  void fitCombiners(nlohmann::json& subsets);
+  whitened::Combiner fitCombiner(int terms, nlohmann::json& subsets) const;
+  void addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples);
+  void addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind);
+
+  TrainerOptions options_;
+  whitened::Model model_;
+  hog::HogExtractor extractor_;
+  whitened::BackgroundStats background_;
+  // first pass
+  std::vector<Eigen::VectorXf> generated_pos_, real_pos_;
+  std::vector<double> generated_aspect_, generated_light_, real_aspect_, real_light_;
+  std::vector<std::pair<std::string, Eigen::VectorXf>> photo_templates_;
+  // templates
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd mu_bg_;
+  bool templates_built_ = false;
+  std::unique_ptr<whitened::Scorer> hog_only_;  ///< the second pass scores segments by the HOG term alone
+  // second pass
+  std::vector<SegmentSample> samples_;
+  std::vector<FrameInfo> frames_;
+  std::vector<double> photo_colour_;
+  TrainerCounts counts_;
+};
+
+/// log P(bin | bag) - log P(bin | other) from Laplace-smoothed (+1) bin counts.
+std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const std::vector<double>& other_counts);
+
+}  // namespace rgbd::training

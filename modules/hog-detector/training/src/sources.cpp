@@ -1,0 +1,238 @@
+#include "rgbd/training/sources.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <yaml-cpp/yaml.h>
+
+#include "rgbd/sequence_folder.hpp"
+#include "rgbd/synth/generator.hpp"
+
+namespace rgbd::training {
+
+namespace {
+
+std::vector<cv::Rect> boxesOf(const std::vector<synth::LabelBox>& labels) {
+  std::vector<cv::Rect> boxes;
+  for (const auto& l : labels) boxes.push_back(l.box);
+  return boxes;
+}
+
+std::vector<cv::Rect> boxesOf(const std::vector<BoxLabel>& labels) {
+  std::vector<cv::Rect> boxes;
+  for (const auto& l : labels) boxes.push_back(l.box);
+  return boxes;
+}
+
+// The comma-separated fields of each data line of a CSV file with a header line.
+std::vector<std::vector<std::string>> readCsv(const std::string& path, size_t min_fields) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("'" + path + "': cannot be read");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (n == 1 || line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+    if (f.size() < min_fields)
+      throw std::runtime_error("'" + path + "' line " + std::to_string(n) + ": " + std::to_string(f.size()) +
+                               " fields, expected at least " + std::to_string(min_fields));
+    rows.push_back(std::move(f));
+  }
+  return rows;
+}
+
+int toInt(const std::string& s, const std::string& path) {
+  try {
+    return std::stoi(s);
+  } catch (const std::exception&) {
+    throw std::runtime_error("'" + path + "': '" + s + "' is not a number");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> expandSequenceFolders(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::exists(fs::path(path) / "rgb.txt")) return {path};
+  std::vector<std::string> out;
+  if (fs::is_directory(path))
+    for (const auto& e : fs::directory_iterator(path))
+      if (e.is_directory() && fs::exists(e.path() / "rgb.txt")) out.push_back(e.path().string());
+  if (out.empty()) throw std::runtime_error("'" + path + "': neither a sequence folder (rgb.txt) nor a folder of them");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every) {
+  int n = 0;
+  for (int seed : scenes.seeds)
+    for (const std::string& name : scenes.presets) {
+      synth::SequenceSpec spec = synth::preset(name);
+      spec.frames = scenes.frames;
+      const synth::SequenceGenerator gen(spec, static_cast<uint64_t>(seed));
+      for (int i = 0; i < gen.size(); ++i) {
+        const synth::SynthFrame f = gen.render(i);
+        if (n++ % background_every == 0) trainer.addBackground(f.frame.color);
+        trainer.addPositives(f.frame.color, boxesOf(f.labels), false);
+      }
+    }
+  return n;
+}
+
+int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes) {
+  int n = 0;
+  for (int seed : scenes.seeds)
+    for (const std::string& name : scenes.presets)
+      for (int copy = 0; copy < (scenes.bagless_copies ? 2 : 1); ++copy) {
+        synth::SequenceSpec spec = synth::preset(name);
+        spec.frames = scenes.frames;
+        if (copy == 1) {
+          // The same room without its bags: frames where any detection is a false positive.
+          if (spec.bags.empty()) continue;
+          spec.bags.clear();
+          spec.frames = std::max(1, scenes.frames / 2);
+        }
+        const synth::SequenceGenerator gen(spec, static_cast<uint64_t>(seed));
+        for (int i = 0; i < gen.size(); ++i, ++n) {
+          synth::SynthFrame f = gen.render(i);
+          f.frame.seq = trainer.calibrationFrames();
+          trainer.addCalibrationFrame(f.frame.color, segmenter.compute(f.frame), boxesOf(f.labels), false);
+        }
+      }
+  return n;
+}
+
+void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip) {
+  const SequenceFolder seq = SequenceFolder::open(folder);
+  for (size_t i = 0; i < seq.size(); ++i) {
+    const RgbdFrame frame = seq.load(i);
+    if (seq.labels(i).empty())
+      trainer.addBackground(frame.color);
+    else
+      trainer.addPositives(frame.color, boxesOf(seq.labels(i)), true, flip);
+  }
+}
+
+int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder) {
+  const SequenceFolder seq = SequenceFolder::open(folder);
+  for (size_t i = 0; i < seq.size(); ++i) {
+    RgbdFrame frame = seq.load(i);
+    frame.seq = static_cast<int64_t>(i);
+    trainer.addCalibrationFrame(frame.color, segmenter.compute(frame), boxesOf(seq.labels(i)), true);
+  }
+  return static_cast<int>(seq.size());
+}
+
+std::vector<PhotoBox> readInstanceBoxes(const std::string& csv, const std::function<bool(const std::string&)>& keep) {
+  const std::filesystem::path dir = std::filesystem::path(csv).parent_path();
+  std::vector<PhotoBox> out;
+  for (const auto& f : readCsv(csv, 6)) {
+    if (!keep(std::filesystem::path(f[0]).filename().string())) continue;
+    PhotoBox p;
+    p.image = (dir / f[0]).string();
+    p.mask = (dir / f[1]).string();
+    const int x0 = toInt(f[2], csv), y0 = toInt(f[3], csv), x1 = toInt(f[4], csv), y1 = toInt(f[5], csv);
+    p.box = cv::Rect(x0, y0, x1 - x0, y1 - y0);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<PhotoBox> readPhotoBoxes(const std::string& csv, const std::function<bool(const std::string&)>& keep) {
+  const std::filesystem::path dir = std::filesystem::path(csv).parent_path();
+  std::vector<PhotoBox> out;
+  for (const auto& f : readCsv(csv, 5)) {
+    if (!keep(std::filesystem::path(f[0]).filename().string())) continue;
+    PhotoBox p;
+    p.image = (dir / f[0]).string();
+    const int x0 = toInt(f[1], csv), y0 = toInt(f[2], csv), x1 = toInt(f[3], csv), y1 = toInt(f[4], csv);
+    p.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+    out.push_back(p);
+  }
+  return out;
+}
+
+int addPhotoPositives(Trainer& trainer, const std::vector<PhotoBox>& photos) {
+  int n = 0;
+  for (const PhotoBox& p : photos) {
+    cv::Mat bgr = cv::imread(p.image, cv::IMREAD_COLOR);
+    if (bgr.empty()) throw std::runtime_error("photo '" + p.image + "': cannot be read");
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    const cv::Rect box = p.box & cv::Rect(0, 0, rgb.cols, rgb.rows);
+    trainer.addPositives(rgb, {box}, true, true);
+    if (!p.mask.empty()) {
+      const cv::Mat mask = cv::imread(p.mask, cv::IMREAD_GRAYSCALE);
+      if (mask.size() != rgb.size()) throw std::runtime_error("mask '" + p.mask + "': missing or not the photo's size");
+      trainer.addColourExamples(rgb, mask);
+    }
+    ++n;
+  }
+  return n;
+}
+
+int imageNumber(const std::string& name) {
+  const size_t u = name.rfind('_'), d = name.rfind('.');
+  if (u == std::string::npos || d == std::string::npos || d <= u + 1) return -1;
+  try {
+    size_t used = 0;
+    const int n = std::stoi(name.substr(u + 1, d - u - 1), &used);
+    return used == d - u - 1 && n >= 0 ? n : -1;
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+RealSplit RealSplit::load(const std::string& yaml, const std::string& data_dir) {
+  namespace fs = std::filesystem;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("split config '" + yaml + "': " + e.what());
+  }
+  auto need = [&](const YAML::Node& n, const std::string& key) {
+    if (!n) throw std::runtime_error("split config '" + yaml + "': no '" + key + "'");
+    return n;
+  };
+  RealSplit s;
+  try {
+    const fs::path root_dir = fs::absolute(yaml).parent_path().parent_path();
+    s.data_dir = data_dir.empty() ? (root_dir / need(root["data_dir"], "data_dir").as<std::string>()).string() : data_dir;
+    s.instances_csv = (fs::path(s.data_dir) / need(root["backpacks"]["instances"], "backpacks.instances").as<std::string>()).string();
+    s.unseen_photos = need(root["backpacks"]["unseen_photos"], "backpacks.unseen_photos").as<std::vector<std::string>>();
+    s.tiny_csv = (fs::path(s.data_dir) / need(root["tiny"]["boxes"], "tiny.boxes").as<std::string>()).string();
+    s.tiny_unseen_modulus = need(root["tiny"]["unseen_modulus"], "tiny.unseen_modulus").as<int>();
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("split config '" + yaml + "': " + e.what());
+  }
+  if (s.tiny_unseen_modulus < 1)
+    throw std::runtime_error("split config '" + yaml + "': tiny.unseen_modulus must be >= 1");
+  return s;
+}
+
+bool RealSplit::unseenPhoto(const std::string& image_name) const {
+  const std::string stem = std::filesystem::path(image_name).stem().string();
+  return std::find(unseen_photos.begin(), unseen_photos.end(), stem) != unseen_photos.end();
+}
+
+bool RealSplit::unseenTiny(const std::string& image_name) const {
+  const int n = imageNumber(image_name);
+  return n < 0 || n % tiny_unseen_modulus == 0;  // an unnumbered image is never trained on
+}
+
+std::vector<PhotoBox> RealSplit::trainInstances() const {
+  return readInstanceBoxes(instances_csv, [this](const std::string& name) { return !unseenPhoto(name); });
+}
+
+std::vector<PhotoBox> RealSplit::trainTinyPhotos() const {
+  return readPhotoBoxes(tiny_csv, [this](const std::string& name) { return !unseenTiny(name); });
+}
+
+}  // namespace rgbd::training

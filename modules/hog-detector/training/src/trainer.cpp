@@ -1,0 +1,367 @@
+#include "rgbd/training/trainer.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+
+namespace rgbd::training {
+
+namespace w = rgbd::whitened;
+
+namespace {
+
+// TODO(merge): common's detection metrics replace these two.
+double iou(const cv::Rect& a, const cv::Rect& b) {
+  const double i = (a & b).area();
+  const double u = static_cast<double>(a.area()) + b.area() - i;
+  return u > 0 ? i / u : 0;
+}
+
+bool centreInside(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
+  const double cx = box.x + box.width * 0.5, cy = box.y + box.height * 0.5;
+  for (const cv::Rect& l : labels)
+    if (cx >= l.x && cx < l.x + l.width && cy >= l.y && cy < l.y + l.height) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const std::vector<double>& other_counts) {
+  std::vector<double> hp(bag_counts.size()), hn(other_counts.size());
+  for (size_t b = 0; b < hp.size(); ++b) hp[b] = bag_counts[b] + 1.0, hn[b] = other_counts[b] + 1.0;
+  const double sp = std::accumulate(hp.begin(), hp.end(), 0.0), sn = std::accumulate(hn.begin(), hn.end(), 0.0);
+  std::vector<double> llr(hp.size());
+  for (size_t b = 0; b < hp.size(); ++b) llr[b] = std::log((hp[b] / sp) / (hn[b] / sn));
+  return llr;
+}
+
+Trainer::Trainer(TrainerOptions options)
+    : options_(std::move(options)), background_(std::max(1, options_.window_cells - 2)) {
+  if (options_.window_cells < 3 || options_.window_cells > 12)
+    throw std::invalid_argument("window_cells must be 3..12, got " + std::to_string(options_.window_cells));
+  if (options_.margin_cells < 0 || options_.margin_cells > 4)
+    throw std::invalid_argument("margin_cells must be 0..4, got " + std::to_string(options_.margin_cells));
+  if (options_.box_scales.empty()) throw std::invalid_argument("box_scales is empty");
+  model_.window_cells = options_.window_cells;
+  model_.margin_cells = options_.margin_cells;
+  model_.box_scales = options_.box_scales;
+  model_.blur_sigma = options_.blur_sigma;
+  photo_colour_.assign(w::kColourBins, 0.0);
+}
+
+void Trainer::addBackground(const cv::Mat& color) {
+  background_.accumulate(w::blurredGrid(extractor_, color, model_.blur_sigma));
+  cv::Mat half;
+  cv::resize(color, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);  // coarser: larger objects' statistics
+  background_.accumulate(w::blurredGrid(extractor_, half, model_.blur_sigma));
+  ++counts_.background_frames;
+}
+
+void Trainer::addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip) {
+  const int blocks = model_.blocksPerSide(), wc = options_.window_cells, mc = options_.margin_cells;
+  auto& pool = real ? real_pos_ : generated_pos_;
+  auto& aspect = real ? real_aspect_ : generated_aspect_;
+  auto& light = real ? real_light_ : generated_light_;
+  cv::Mat mirrored;
+  if (flip) cv::flip(color, mirrored, 1);
+  for (const cv::Rect& box : boxes) {
+    if (std::min(box.width, box.height) < options_.min_label_side) continue;
+    for (int f = 0; f < (flip ? 2 : 1); ++f) {
+      const cv::Rect b = f == 0 ? box : cv::Rect(color.cols - box.x - box.width, box.y, box.width, box.height);
+      const auto grid = w::canonicalGrid(extractor_, f == 0 ? color : mirrored, b, wc, mc, model_.blur_sigma);
+      if (grid.empty()) continue;
+      pool.push_back(w::windowVector(grid, mc, mc, blocks));
+      aspect.push_back(static_cast<double>(box.width) / box.height);
+      cv::Mat lab;
+      cv::cvtColor(color(box & cv::Rect(0, 0, color.cols, color.rows)), lab, cv::COLOR_RGB2Lab);
+      light.push_back(cv::mean(lab)[0] * 100.0 / 255.0);
+    }
+  }
+}
+
+void Trainer::addPhotoTemplate(const Prototype& photo, const std::string& name) {
+  const int mc = options_.margin_cells;
+  const auto grid = w::canonicalGrid(extractor_, photo.image, cv::Rect(0, 0, photo.image.cols, photo.image.rows),
+                                     options_.window_cells, mc, model_.blur_sigma);
+  photo_templates_.emplace_back(name, w::windowVector(grid, mc, mc, model_.blocksPerSide()));
+}
+
+void Trainer::addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) {
+  const Eigen::VectorXd wv = llt_.solve(mu_pos - mu_bg_);
+  w::Template t;
+  t.name = name;
+  t.w = wv.cast<float>();
+  t.offset = static_cast<float>(wv.dot(mu_bg_));
+  t.norm = static_cast<float>(std::sqrt(std::max(wv.dot(mu_pos - mu_bg_), 1e-12)));
+  t.examples = examples;
+  model_.templates.push_back(std::move(t));
+}
+
+void Trainer::addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind) {
+  const bool real = kind == "real";
+  const auto& aspect = real ? real_aspect_ : generated_aspect_;
+  const auto& light = real ? real_light_ : generated_light_;
+  if (pool.size() < static_cast<size_t>(clusters))
+    throw std::runtime_error("only " + std::to_string(pool.size()) + " " + kind + " positives for " +
+                             std::to_string(clusters) + " clusters: more frames or fewer clusters");
+  cv::Mat data(static_cast<int>(pool.size()), static_cast<int>(pool[0].size()), CV_32F);
+  for (int r = 0; r < data.rows; ++r) std::copy(pool[r].data(), pool[r].data() + pool[r].size(), data.ptr<float>(r));
+  cv::Mat labels, centres;
+  cv::setRNGSeed(12345);  // deterministic k-means++ seeding
+  cv::kmeans(data, clusters, labels, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-4), 3,
+             cv::KMEANS_PP_CENTERS, centres);
+  for (int k = 0; k < clusters; ++k) {
+    int n = 0;
+    double a = 0, l = 0;
+    for (int r = 0; r < data.rows; ++r)
+      if (labels.at<int>(r) == k) ++n, a += aspect[r], l += light[r];
+    if (n == 0) continue;
+    const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXf>(centres.ptr<float>(k), centres.cols).cast<double>();
+    char name[96];
+    if (real)
+      std::snprintf(name, sizeof name, "real-%d: %d boxes, box w/h %.2f, L* %.0f", k, n, a / n, l / n);
+    else
+      std::snprintf(name, sizeof name, "generated-%d: %d bags, box w/h %.2f, L* %.0f", k, n, a / n, l / n);
+    addTemplate(name, mu, n);
+  }
+}
+
+void Trainer::buildTemplates() {
+  if (templates_built_) throw std::logic_error("buildTemplates() called twice");
+  background_.finish();
+  spdlog::info("background: {} frames ({} blocks); {} generated and {} real positive windows",
+               counts_.background_frames, background_.blocks(), generated_pos_.size(), real_pos_.size());
+  const int blocks = model_.blocksPerSide();
+  const Eigen::MatrixXd sigma = background_.windowCovariance(blocks, blocks);
+  mu_bg_ = background_.windowMean(blocks, blocks);
+  // The stationary construction need not be positive definite from finite frames: the
+  // regulariser doubles until it is (logged).
+  model_.lambda = options_.lambda_factor * background_.gamma(0, 0).diagonal().mean();
+  for (int attempt = 0;; ++attempt) {
+    Eigen::MatrixXd reg = sigma;
+    reg.diagonal().array() += model_.lambda;
+    llt_.compute(reg);
+    if (llt_.info() == Eigen::Success) break;
+    if (attempt == 20) throw std::runtime_error("background covariance not positive definite");
+    model_.lambda *= 2;
+    spdlog::info("covariance not positive definite; lambda raised to {:.3g}", model_.lambda);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(sigma, Eigen::EigenvaluesOnly);
+  spdlog::info("window covariance {}x{}: eigenvalues {:.3g} .. {:.3g}, lambda {:.3g}", sigma.rows(), sigma.cols(),
+               es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), model_.lambda);
+  model_.background_mean = background_.mean();
+  model_.background_cov0 = background_.gamma(0, 0);
+  if (options_.clusters > 0) addClusteredTemplates(generated_pos_, options_.clusters, "generated");
+  for (const auto& [name, v] : photo_templates_) addTemplate(name, v.cast<double>(), 1);
+  if (options_.real_clusters > 0 && !real_pos_.empty())
+    addClusteredTemplates(real_pos_, options_.real_clusters, "real");
+  if (model_.templates.empty()) throw std::runtime_error("no templates: no positives and no photos");
+  for (const auto& t : model_.templates) spdlog::info("template {} (norm {:.2f})", t.name, t.norm);
+  counts_.generated_positives = static_cast<int>(generated_pos_.size());
+  counts_.real_positives = static_cast<int>(real_pos_.size());
+  // The second pass scores segments by the HOG term alone.
+  model_.shape.assign(4, w::GaussianRatio{});
+  model_.colour_llr.assign(w::kColourBins, 0.0);
+  model_.combiners = {w::Combiner{w::kHogTerm, {1, 0, 0}, 0, 0}};
+  hog_only_ = std::make_unique<w::Scorer>(model_, w::kHogTerm, options_.min_segment_side);
+  templates_built_ = true;
+}
+
+void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg, const std::vector<cv::Rect>& labels,
+                                  bool real) {
+  if (!templates_built_) throw std::logic_error("addCalibrationFrame() before buildTemplates()");
+  const int fi = static_cast<int>(frames_.size());
+  frames_.push_back({!labels.empty(), real});
+  const auto hists = w::Scorer::colourHistograms(color, seg);
+  for (const w::SegmentScore& s : hog_only_->score(color, seg)) {
+    size_t k = 0;
+    while (seg.segments[k].id != s.segment_id) ++k;
+    const Segment& sg = seg.segments[k];
+    SegmentSample smp;
+    smp.frame = fi;
+    smp.hog = s.hog;
+    smp.box = s.box;
+    smp.window_in_label = centreInside(s.box, labels);
+    double best_iou = 0;
+    for (const cv::Rect& l : labels) best_iou = std::max(best_iou, iou(sg.bbox, l));
+    smp.positive = centreInside(sg.bbox, labels) && best_iou >= 0.3;
+    smp.negative = !centreInside(sg.bbox, labels) && best_iou < 0.1;
+    smp.shape_features = w::shapeFeatures(sg);
+    smp.hist = hists[k];
+    samples_.push_back(std::move(smp));
+  }
+}
+
+void Trainer::addColourExamples(const cv::Mat& color, const cv::Mat& mask) {
+  cv::Mat lab;
+  cv::cvtColor(color, lab, cv::COLOR_RGB2Lab);
+  for (int y = 0; y < lab.rows; ++y)
+    for (int x = 0; x < lab.cols; ++x)
+      if (mask.at<uint8_t>(y, x)) {
+        photo_colour_[w::colourBin(lab.at<cv::Vec3b>(y, x))] += 1.0;
+        ++counts_.photo_colour_pixels;
+      }
+}
+
+void Trainer::writeSamples(const std::string& path) const {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("'" + path + "': cannot write");
+  std::fprintf(f, "frame,labelled,positive,negative,in_label,hog,e0,e1,e2,h,x,y,w,h_px,hist\n");
+  for (const auto& s : samples_) {
+    std::fprintf(f, "%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,", s.frame, frames_[s.frame].labelled ? 1 : 0,
+                 s.positive, s.negative, s.window_in_label, s.hog, s.shape_features[0], s.shape_features[1],
+                 s.shape_features[2], s.shape_features[3], s.box.x, s.box.y, s.box.width, s.box.height);
+    for (int b = 0; b < w::kColourBins; ++b) std::fprintf(f, b ? " %d" : "%d", s.hist[b]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+}
+
+void Trainer::fitTerms() {
+  // Shape: Gaussian ratios per feature.
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> p, n;
+    for (const auto& s : samples_) {
+      if (s.positive) p.push_back(s.shape_features[k]);
+      if (s.negative) n.push_back(s.shape_features[k]);
+    }
+    model_.shape[k] = fitRatio(w::kShapeFeatureNames[k], p, n);
+  }
+  // Colour: bin frequencies of bag and other segment pixels, and of the photos' object pixels.
+  std::vector<double> hp(w::kColourBins, 0.0), hn(w::kColourBins, 0.0);
+  for (const auto& s : samples_)
+    for (int b = 0; b < w::kColourBins; ++b) {
+      if (s.positive) hp[b] += s.hist[b];
+      if (s.negative) hn[b] += s.hist[b];
+    }
+  for (int b = 0; b < w::kColourBins; ++b) hp[b] += options_.photo_colour_weight * photo_colour_[b];
+  model_.colour_llr = colourLogRatio(hp, hn);
+  for (auto& s : samples_) {
+    s.shape = 0;
+    for (int k = 0; k < 4; ++k) s.shape += model_.shape[k](s.shape_features[k]);
+    double sum = 0;
+    int n = 0;
+    for (int b = 0; b < w::kColourBins; ++b) {
+      sum += s.hist[b] * model_.colour_llr[b];
+      n += s.hist[b];
+    }
+    s.colour = n > 0 ? sum / n : 0;
+  }
+  // The frame context of each segment (Combiner::margin_weight): its z against its frame's others.
+  setFrameMargins(samples_);
+}
+
+w::Combiner Trainer::fitCombiner(int terms, nlohmann::json& subsets) const {
+  std::vector<int> cols;
+  for (int k = 0; k < 3; ++k)
+    if (terms & (1 << k)) cols.push_back(k);
+  std::vector<const SegmentSample*> train;
+  for (const auto& s : samples_)
+    if (s.positive || s.negative) train.push_back(&s);
+  Eigen::MatrixXd x(train.size(), cols.size());
+  Eigen::VectorXd y(train.size());
+  for (size_t i = 0; i < train.size(); ++i) {
+    const double v[3] = {train[i]->hog, train[i]->shape, train[i]->colour};
+    for (size_t c = 0; c < cols.size(); ++c) x(i, c) = v[cols[c]];
+    y[i] = train[i]->positive ? 1 : 0;
+  }
+  Eigen::VectorXd beta;
+  fitLogistic(x, y, beta);
+  w::Combiner cb;
+  cb.terms = terms;
+  cb.bias = beta[0];
+  for (size_t c = 0; c < cols.size(); ++c) cb.weights[cols[c]] = beta[c + 1];
+  ThresholdChoice best = chooseThreshold(cb, samples_, frames_, options_.objective);
+  if (terms & w::kHogTerm) {
+    // The fit above sees segments one at a time; Table 1 scores each frame's best segment
+    // against every other segment of the frame and against rooms without a bag. So the
+    // direction of the combination (shape, colour and margin per unit of z) is chosen on the
+    // frames instead, by the threshold objective, smoothed over neighbouring grid points so
+    // that a lucky single point does not win; then its scale and bias are refitted on the
+    // segments, so that p stays a segment probability.
+    const std::vector<double> ws = (terms & w::kShapeTerm) ? grid(0, 3, 0.25) : std::vector<double>{0};
+    const std::vector<double> wc = (terms & w::kColourTerm) ? grid(0, 6, 0.5) : std::vector<double>{0};
+    const std::vector<double> wm =
+        options_.margin_weight >= 0 ? std::vector<double>{options_.margin_weight} : grid(0, 2, 0.25);
+    const Direction d = chooseDirection(ws, wc, wm, samples_, frames_, options_.objective);
+    Eigen::MatrixXd xs(train.size(), 1);
+    for (size_t i = 0; i < train.size(); ++i)
+      xs(i, 0) = train[i]->hog + d.shape * train[i]->shape + d.colour * train[i]->colour + d.margin * train[i]->margin;
+    Eigen::VectorXd ab;
+    fitLogistic(xs, y, ab);
+    if (ab[1] > 0) {
+      cb.bias = ab[0];
+      cb.weights = {ab[1], ab[1] * d.shape, ab[1] * d.colour};
+      cb.margin_weight = ab[1] * d.margin;
+      best = chooseThreshold(cb, samples_, frames_, options_.objective);
+      spdlog::info("terms {}: direction per unit of z: shape {:.2f} colour {:.2f} margin {:.2f} (objective {:.1f}, "
+                   "smoothed {:.2f})",
+                   w::termsName(terms), d.shape, d.colour, d.margin, d.objective, d.smoothed);
+    }
+  }
+  const int labelled = counts_.calib_frames - counts_.calib_bagless;
+  cb.threshold = best.threshold;
+  cb.train_recall = labelled > 0 ? static_cast<double>(best.correct) / labelled : 0;
+  cb.train_fp_per_frame = counts_.calib_bagless > 0 ? static_cast<double>(best.fp_bagless) / counts_.calib_bagless : 0;
+  subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best.correct}, {"false_positives", best.fp},
+                     {"false_positives_bagless", best.fp_bagless}});
+  spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} margin {:.2f} bias {:.3f}; threshold {:.3f}: "
+               "{}/{} frames correct, {} false positives ({} in {} frames without a bag)",
+               w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.margin_weight, cb.bias,
+               cb.threshold, best.correct, labelled, best.fp, best.fp_bagless, counts_.calib_bagless);
+  return cb;
+}
+
+void Trainer::fitCombiners(nlohmann::json& subsets) {
+  model_.combiners.clear();
+  for (int terms = 1; terms <= w::kAllTerms; ++terms) model_.combiners.push_back(fitCombiner(terms, subsets));
+}
+
+w::Model Trainer::finish(nlohmann::json record) {
+  if (!templates_built_) throw std::logic_error("finish() before buildTemplates()");
+  counts_.calib_frames = static_cast<int>(frames_.size());
+  counts_.calib_bagless = counts_.calib_real_frames = counts_.calib_real_bagless = 0;
+  for (const FrameInfo& f : frames_) {
+    counts_.calib_bagless += !f.labelled;
+    counts_.calib_real_frames += f.real;
+    counts_.calib_real_bagless += f.real && !f.labelled;
+  }
+  counts_.bag_segments = counts_.other_segments = 0;
+  for (const auto& s : samples_) counts_.bag_segments += s.positive, counts_.other_segments += s.negative;
+  spdlog::info("calibration: {} frames ({} without a bag; {} real, {} of them without a bag), {} segments: {} bag, "
+               "{} other",
+               counts_.calib_frames, counts_.calib_bagless, counts_.calib_real_frames, counts_.calib_real_bagless,
+               samples_.size(), counts_.bag_segments, counts_.other_segments);
+  if (counts_.bag_segments < 5 || counts_.other_segments < 5)
+    throw std::runtime_error("too few bag or other segments to calibrate on");
+  fitTerms();
+  nlohmann::json subsets = nlohmann::json::array();
+  fitCombiners(subsets);
+  record["background_frames"] = counts_.background_frames;
+  record["positives"] = counts_.generated_positives;
+  record["calib_frames"] = counts_.calib_frames;
+  record["calib_frames_without_bag"] = counts_.calib_bagless;
+  record["calib_bag_segments"] = counts_.bag_segments;
+  record["calib_other_segments"] = counts_.other_segments;
+  record["subsets"] = subsets;
+  if (counts_.real_positives > 0 || counts_.calib_real_frames > 0 || counts_.photo_colour_pixels > 0) {
+    record["real_positives"] = counts_.real_positives;
+    record["real_clusters"] = options_.real_clusters;
+    record["calib_real_frames"] = counts_.calib_real_frames;
+    record["calib_real_frames_without_bag"] = counts_.calib_real_bagless;
+    record["real_frame_weight"] = options_.objective.real_weight;
+    record["photo_colour_pixels"] = counts_.photo_colour_pixels;
+    record["photo_colour_weight"] = options_.photo_colour_weight;
+  }
+  model_.training = std::move(record);
+  return model_;
+}
+
+}  // namespace rgbd::training

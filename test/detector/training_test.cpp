@@ -1,0 +1,161 @@
+// The training library's pieces on data where the answer is known by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "rgbd/training/combiner_fit.hpp"
+#include "rgbd/training/sources.hpp"
+#include "rgbd/training/trainer.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace t = rgbd::training;
+
+t::SegmentSample sample(int frame, double hog, bool on_bag) {
+  t::SegmentSample s;
+  s.frame = frame;
+  s.hog = hog;
+  s.window_in_label = on_bag;
+  s.positive = on_bag;
+  s.negative = !on_bag;
+  return s;
+}
+
+// Three labelled frames whose best segments score 5 (on the bag), 4 (on the bag), 3 (off the bag),
+// and a bag-less frame whose best scores 3.5: the best threshold keeps 5 and 4 and nothing else.
+TEST(Training, ThresholdKeepsTheFramesThatPay) {
+  const std::vector<t::SegmentSample> samples = {sample(0, 5, true), sample(0, 1, false), sample(1, 4, true),
+                                                 sample(2, 3, false), sample(3, 3.5, false)};
+  const std::vector<t::FrameInfo> frames = {{true, false}, {true, false}, {true, false}, {false, false}};
+  rgbd::whitened::Combiner c;
+  c.terms = rgbd::whitened::kHogTerm;
+  c.weights = {1, 0, 0};
+  const t::ThresholdChoice best = t::chooseThreshold(c, samples, frames, t::ThresholdObjective{});
+  EXPECT_EQ(best.correct, 2);
+  EXPECT_EQ(best.fp, 0);
+  // Halfway between 4 and the next lower best (3.5), in logits.
+  EXPECT_NEAR(rgbd::whitened::logitOf(best.threshold), 3.75, 1e-9);
+  // A real bag-less frame weighted 3: still the same choice; weighted, a threshold under 3.5
+  // would cost 3 instead of 1.
+  t::ThresholdObjective weighted;
+  weighted.real_weight = 3;
+  const std::vector<t::FrameInfo> real = {{true, false}, {true, false}, {true, false}, {false, true}};
+  EXPECT_EQ(t::chooseThreshold(c, samples, real, weighted).correct, 2);
+}
+
+// With max_fp_rate 1 (one false positive per bag-less frame allowed) every frame is kept.
+TEST(Training, ThresholdWithinAFalsePositiveRate) {
+  const std::vector<t::SegmentSample> samples = {sample(0, 5, true), sample(1, 2, true), sample(2, 3, false)};
+  const std::vector<t::FrameInfo> frames = {{true, false}, {true, false}, {false, false}};
+  rgbd::whitened::Combiner c;
+  c.weights = {1, 0, 0};
+  t::ThresholdObjective o;
+  o.max_fp_rate = 1.0;
+  const t::ThresholdChoice all = t::chooseThreshold(c, samples, frames, o);
+  EXPECT_EQ(all.correct, 2);
+  EXPECT_EQ(all.fp_bagless, 1);
+  o.max_fp_rate = 0.0;
+  const t::ThresholdChoice none = t::chooseThreshold(c, samples, frames, o);
+  EXPECT_EQ(none.correct, 1);
+  EXPECT_EQ(none.fp_bagless, 0);
+}
+
+TEST(Training, LogisticSeparatesOneFeature) {
+  Eigen::MatrixXd x(6, 1);
+  Eigen::VectorXd y(6);
+  x << -3, -2, -1, 1, 2, 3;
+  y << 0, 0, 0, 1, 1, 1;
+  Eigen::VectorXd beta;
+  t::fitLogistic(x, y, beta);
+  EXPECT_NEAR(beta[0], 0.0, 1e-6);  // symmetric data: no bias
+  EXPECT_GT(beta[1], 1.0);
+}
+
+TEST(Training, ColourLogRatioIsLaplaceSmoothed) {
+  // Bag pixels all in bin 0, other pixels all in bin 1, 2 bins: (3/4) / (1/4) = 3 in bin 0.
+  const std::vector<double> llr = t::colourLogRatio({2, 0}, {0, 2});
+  ASSERT_EQ(llr.size(), 2u);
+  EXPECT_NEAR(llr[0], std::log(3.0), 1e-12);
+  EXPECT_NEAR(llr[1], -std::log(3.0), 1e-12);
+}
+
+TEST(Training, PhotoBoxListsAndTheirErrors) {
+  rgbd::test::TempDir dir;
+  std::ofstream(dir.str() + "/instances.csv") << "image,mask,x_min,y_min,x_max,y_max,mask_pixels\n"
+                                              << "images/a.jpg,masks/a.png,10,20,40,80,5\n"
+                                              << "images/b.jpg,masks/b.png,1,2,3,4,5\n";
+  const auto a = t::readInstanceBoxes(dir.str() + "/instances.csv", [](const std::string& n) { return n == "a.jpg"; });
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].box, cv::Rect(10, 20, 30, 60));
+  EXPECT_EQ(a[0].image, dir.str() + "/images/a.jpg");
+  EXPECT_EQ(a[0].mask, dir.str() + "/masks/a.png");
+  std::ofstream(dir.str() + "/boxes.csv") << "image,x_min,y_min,x_max,y_max\nimages/n_3.JPEG,0,0,31,31\n";
+  const auto b = t::readPhotoBoxes(dir.str() + "/boxes.csv", [](const std::string&) { return true; });
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].box, cv::Rect(0, 0, 32, 32));  // max corner inclusive in boxes.csv
+  std::ofstream(dir.str() + "/bad.csv") << "image,x_min,y_min,x_max,y_max\nimages/n_3.JPEG,0,zero,31,31\n";
+  try {
+    t::readPhotoBoxes(dir.str() + "/bad.csv", [](const std::string&) { return true; });
+    FAIL() << "a malformed row was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(t::readPhotoBoxes(dir.str() + "/missing.csv", [](const std::string&) { return true; }),
+               std::runtime_error);
+}
+
+TEST(Training, RealSplitKeepsTheUnseenOut) {
+  rgbd::test::TempDir dir;
+  std::filesystem::create_directories(dir.str() + "/config");
+  std::filesystem::create_directories(dir.str() + "/data/bp");
+  std::ofstream(dir.str() + "/config/split.yaml") << "data_dir: data\n"
+                                                  << "backpacks: {instances: bp/instances.csv, unseen_photos: [u1]}\n"
+                                                  << "tiny: {boxes: bp/boxes.csv, unseen_modulus: 5}\n";
+  std::ofstream(dir.str() + "/data/bp/instances.csv") << "image,mask,x_min,y_min,x_max,y_max\n"
+                                                      << "images/u1.jpg,masks/u1.png,0,0,20,20\n"
+                                                      << "images/t1.jpg,masks/t1.png,0,0,20,20\n";
+  std::ofstream(dir.str() + "/data/bp/boxes.csv") << "image,x_min,y_min,x_max,y_max\n"
+                                                  << "images/n_0.JPEG,0,0,31,31\nimages/n_7.JPEG,0,0,31,31\n"
+                                                  << "images/n_10.JPEG,0,0,31,31\nimages/odd.JPEG,0,0,31,31\n";
+  const t::RealSplit split = t::RealSplit::load(dir.str() + "/config/split.yaml");
+  const auto train = split.trainInstances();
+  ASSERT_EQ(train.size(), 1u);
+  EXPECT_EQ(std::filesystem::path(train[0].image).filename(), "t1.jpg");
+  const auto tiny = split.trainTinyPhotos();
+  ASSERT_EQ(tiny.size(), 1u);  // n_0 and n_10 are unseen; an unnumbered name is never trained on
+  EXPECT_EQ(std::filesystem::path(tiny[0].image).filename(), "n_7.JPEG");
+  std::ofstream(dir.str() + "/config/bad.yaml") << "data_dir: data\nbackpacks: {instances: x.csv}\n";
+  try {
+    t::RealSplit::load(dir.str() + "/config/bad.yaml");
+    FAIL() << "a split without unseen_photos was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("backpacks.unseen_photos"), std::string::npos) << e.what();
+  }
+}
+
+// The real backpack photos of the shared data as positives: all 17 boxes are at least 16 px,
+// so each gives a window and its mirror image; every mask pixel counts as bag colour.
+TEST(Training, RealPhotosArePositivesAndColour) {
+  const std::string csv = rgbd::test::sharedDataDir() + "/backpacks/instances.csv";
+  if (!std::filesystem::exists(csv)) GTEST_SKIP() << "no " << csv << " (the shared real data is absent)";
+  t::TrainerOptions o;
+  o.clusters = 0;
+  o.real_clusters = 2;
+  t::Trainer trainer(o);
+  const auto photos = t::readInstanceBoxes(csv, [](const std::string&) { return true; });
+  ASSERT_EQ(photos.size(), 17u);
+  EXPECT_EQ(t::addPhotoPositives(trainer, photos), 17);
+  int64_t mask_pixels = 0;
+  for (const auto& p : photos) mask_pixels += cv::countNonZero(cv::imread(p.mask, cv::IMREAD_GRAYSCALE));
+  EXPECT_EQ(trainer.counts().photo_colour_pixels, mask_pixels);
+  for (size_t i = 0; i < 2; ++i) trainer.addBackground(cv::imread(photos[i].image));  // ~1 s each
+  trainer.buildTemplates();
+  EXPECT_EQ(trainer.counts().real_positives, 34);
+  EXPECT_EQ(trainer.counts().generated_positives, 0);
+}
+
+}  // namespace

@@ -1,0 +1,38 @@
+#pragma once
+// The split of the real material into train and unseen, read from config/composite.yaml:
+// the one source of truth that rgbd-composite, the trainer and the README follow.
+#include <set>
+#include <string>
+#include <vector>
+
+namespace rgbd::composite {
+
+/// One background: a real frame (or a few consecutive frames) written as one sequence.
+struct Background {
+  std::string name;                     ///< the sequence's folder name, e.g. "learn1"
+  std::string path;                     ///< as in the yaml, relative to the data dir
+  std::string uri;                      ///< for rgbd::capture::openSource, absolute paths
+  double depth_units_per_metre = 1000;  ///< image pairs' depth value per metre (TUM: 5000)
+};
+
+struct SplitConfig {
+  std::string data_dir;                ///< absolute or relative to the working directory
+  std::string instances_csv;           ///< data_dir/backpacks/instances.csv
+  std::set<std::string> unseen_photos; ///< photo stems whose instances are unseen
+  std::string tiny_boxes_csv;          ///< data_dir/backpacks-32px/boxes.csv
+  int tiny_unseen_modulus = 5;         ///< n02769748_<n>.JPEG is unseen when n % modulus == 0
+  std::vector<Background> train, unseen;
+  const std::vector<Background>& backgrounds(bool unseen_split) const { return unseen_split ? unseen : train; }
+};
+
+/// Reads the yaml. data_dir comes from data_dir_override when not empty, else from the yaml's
+/// data_dir, relative to the project root (the parent of the yaml's folder). Throws
+/// std::runtime_error "FILE: reason" on a missing file, a missing or bad key, a background in
+/// both splits or two backgrounds of one name.
+SplitConfig loadSplitConfig(const std::string& yaml_path, const std::string& data_dir_override = "");
+
+/// True when a backpacks-32px image ("images/n02769748_15.JPEG") is in the unseen split;
+/// throws std::invalid_argument when the name has no "_<n>." index.
+bool tinyImageUnseen(const std::string& image, int modulus);
+
+}  // namespace rgbd::composite

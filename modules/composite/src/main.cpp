@@ -1,0 +1,211 @@
+// rgbd-composite: real backpacks pasted into real RGB-D frames, as TUM sequence folders with
+// the visible box of each backpack in labels.csv, one folder per background of a split.
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "contact_sheet.hpp"
+#include "rgbd/capture/frame_source.hpp"
+#include "rgbd/composite/paste.hpp"
+#include "rgbd/composite/random.hpp"
+#include "rgbd/composite/split.hpp"
+#include "rgbd/config.hpp"
+#include "rgbd/sequence_folder.hpp"
+
+namespace fs = std::filesystem;
+using namespace rgbd::composite;
+
+namespace {
+
+struct Run {
+  bool unseen = false;
+  std::string out;
+  int frames = 6, negatives = 1;
+  uint64_t seed = 1;
+  CompositeOptions options;
+  ContactSheet* sheet = nullptr;  ///< gets the first composite of every sheet_stride-th sequence
+  int sheet_stride = 1;
+};
+
+struct Totals {
+  int sequences = 0, positives = 0, negatives = 0, refused = 0;
+  double cpu_s = 0;
+};
+
+std::vector<rgbd::RgbdFrame> readBackground(const Background& b) {
+  rgbd::capture::SourceOptions so;
+  so.uri = b.uri;
+  so.depth_units_per_metre = b.depth_units_per_metre;
+  so.realtime = false;
+  auto source = rgbd::capture::openSource(so);
+  std::vector<rgbd::RgbdFrame> frames;
+  rgbd::RgbdFrame f;
+  while (source->next(f)) frames.push_back(f);
+  if (frames.empty()) throw rgbd::capture::SourceError(b.uri + ": no frames");
+  return frames;
+}
+
+std::string csvRow(double t, int bg_frame, const Placement* p) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(6) << t << "," << bg_frame << "," << std::setprecision(3);
+  if (!p) return s.str() + "-,none,,,,,,,,,\n";
+  s << p->instance << "," << (p->pose.lying ? "lying" : "standing") << "," << p->distance_m << ","
+    << p->pose.height_m << "," << p->pose.thickness_m << "," << (p->pose.flip ? 1 : 0) << "," << p->gain << ","
+    << p->visible_fraction << "," << p->box.x << "," << p->box.y << "," << p->tries << "\n";
+  return s.str();
+}
+
+/// Writes one background's sequence; returns false (with a line on stderr) when it cannot be read.
+bool writeSequence(const Background& b, const std::vector<BackpackCutout>& cutouts, const Run& run, Totals& tot) {
+  std::vector<rgbd::RgbdFrame> frames;
+  try {
+    frames = readBackground(b);
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-composite: background " << b.name << ": " << e.what() << "\n";
+    return false;
+  }
+  std::vector<std::optional<SupportPlane>> planes;
+  std::string plane_why;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    PlaneFitOptions po;
+    po.seed = seedFor(run.seed, b.name + "/plane", i);
+    planes.push_back(fitSupportPlane(frames[i].depth, frames[i].camera, po, &plane_why));
+  }
+  // Each frame of the sequence a different instance while there are enough: a seeded shuffle.
+  std::vector<size_t> order(cutouts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  Rng shuffle(seedFor(run.seed, b.name + "/order", 0));
+  for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(shuffle.index(int(i)))]);
+
+  rgbd::SequenceWriter writer((fs::path(run.out) / b.name).string(), frames.front().camera);
+  std::ofstream csv(fs::path(run.out) / b.name / "composites.csv");
+  csv << "timestamp,background_frame,instance,pose,distance_m,height_m,thickness_m,flip,gain,visible_fraction,"
+         "box_x,box_y,tries\n";
+  int pos = 0, neg = 0, idx = 0;
+  double cpu = 0;
+  std::string why;
+  for (int k = 0; k < run.frames; ++k) {
+    const int fi = k % static_cast<int>(frames.size());
+    if (!planes[static_cast<size_t>(fi)]) break;
+    const BackpackCutout& cut = cutouts[order[static_cast<size_t>(k) % order.size()]];
+    const std::clock_t c0 = std::clock();
+    auto c = compositeBackpack(frames[fi], *planes[static_cast<size_t>(fi)], cut, run.options,
+                               seedFor(run.seed, b.name, static_cast<uint64_t>(k)), &why);
+    cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (!c) {
+      std::cerr << "rgbd-composite: " << b.name << " frame " << k << " (" << cut.name << "): " << why << "\n";
+      ++tot.refused;
+      continue;
+    }
+    const double t = 1.0 + idx++ / 30.0;
+    writer.write(c->frame, t, {{c->placement.box, "backpack"}});
+    csv << csvRow(t, fi, &c->placement);
+    if (run.sheet && pos == 0 && tot.sequences % run.sheet_stride == 0) {
+      const Placement& p = c->placement;
+      std::ostringstream cap;
+      cap << b.name << "  " << p.instance.substr(0, 22) << "  " << (p.pose.lying ? "lying" : "standing") << " "
+          << std::setprecision(2) << p.distance_m << " m, vis " << p.visible_fraction;
+      run.sheet->add(c->frame, p.box, cap.str());
+    }
+    ++pos;
+  }
+  for (int k = 0; k < run.negatives; ++k) {
+    const int fi = k % static_cast<int>(frames.size());
+    const double t = 1.0 + idx++ / 30.0;
+    writer.write(frames[fi], t, {});
+    csv << csvRow(t, fi, nullptr);
+    ++neg;
+  }
+  writer.close();
+  std::cout << b.name << ": " << pos << " with a backpack, " << neg << " without";
+  if (!planes.front()) std::cout << " (no backpack: " << plane_why << ")";
+  else std::cout << ", plane tilt " << std::lround(planes.front()->tilt_deg) << " deg";
+  if (pos) std::cout << ", " << std::setprecision(3) << 1000.0 * cpu / pos << " ms CPU a composite";
+  std::cout << std::endl;  // flushed: a later error line on stderr must not join it
+  ++tot.sequences;
+  tot.positives += pos;
+  tot.negatives += neg;
+  tot.cpu_s += cpu;
+  return true;
+}
+
+void listSplit(const SplitConfig& c, const std::vector<BackpackCutout>& cutouts, bool unseen) {
+  std::cout << (unseen ? "unseen" : "train") << " split, data " << c.data_dir << "\ninstances:";
+  for (const auto& cut : cutouts) std::cout << " " << cut.name;
+  std::cout << "\nbackgrounds:\n";
+  for (const auto& b : c.backgrounds(unseen)) std::cout << "  " << b.name << "  " << b.uri << "\n";
+  std::cout << "backpacks-32px: n % " << c.tiny_unseen_modulus << (unseen ? " == 0" : " != 0") << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbd-composite: real backpacks (photos with instance masks) pasted into real RGB-D frames, standing\n"
+               "or lying on the fitted support plane, z-tested, with Kinect-like depth; one TUM sequence folder\n"
+               "per background of the split (labels.csv: the visible box; composites.csv: what was drawn)."};
+  Run run;
+  std::string split = "train", config = rgbd::configDir() + "/composite.yaml", data_dir;
+  bool list = false;
+  std::string sheet_path;
+  int sheet_tiles = 12;
+  app.add_option("--split", split, "train or unseen (config/composite.yaml says which is which)")
+      ->check(CLI::IsMember({"train", "unseen"}));
+  app.add_option("--config", config, "the split's yaml")->capture_default_str();
+  app.add_option("--data-dir", data_dir, "the shared real data (default: the yaml's data_dir, from the project root)");
+  app.add_option("--out", run.out, "parent folder of the sequence folders");
+  app.add_option("--frames-per-background", run.frames, "composites per background")->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  app.add_option("--negatives-per-background", run.negatives, "bare real frames (no backpack) per background")
+      ->check(CLI::Range(0, 10000))->capture_default_str();
+  app.add_option("--seed", run.seed, "random seed: the same seed and options give the same bytes")->capture_default_str();
+  app.add_option("--sheet", sheet_path, "also write a contact sheet PNG (colour + depth of composites) here");
+  app.add_option("--sheet-tiles", sheet_tiles, "about this many tiles: the first composite of every n-th sequence")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_flag("--list", list, "print the split's instances and backgrounds, then exit");
+  if (const int rc = rgbd::parseCommandLine(app, argc, argv); rc >= 0) return rc;
+  run.unseen = split == "unseen";
+
+  SplitConfig cfg;
+  std::vector<BackpackCutout> cutouts;
+  try {
+    cfg = loadSplitConfig(config, data_dir);
+    if (!fs::is_directory(cfg.data_dir)) throw std::runtime_error("data dir " + cfg.data_dir + " does not exist");
+    cutouts = loadCutouts(cfg.instances_csv, cfg.unseen_photos, run.unseen);
+    if (cutouts.empty()) throw std::runtime_error(cfg.instances_csv + ": no instance in the " + split + " split");
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-composite: " << e.what() << "\n";
+    return 1;
+  }
+  if (list) {
+    listSplit(cfg, cutouts, run.unseen);
+    return 0;
+  }
+  if (run.out.empty()) {
+    std::cerr << "rgbd-composite: --out is required (the parent folder of the sequences)\n";
+    return 1;
+  }
+  Totals tot;
+  ContactSheet sheet;
+  if (!sheet_path.empty()) {
+    run.sheet = &sheet;
+    const int n = static_cast<int>(cfg.backgrounds(run.unseen).size());
+    run.sheet_stride = std::max(1, (n + sheet_tiles - 1) / sheet_tiles);
+  }
+  try {
+    for (const auto& b : cfg.backgrounds(run.unseen))
+      if (!writeSequence(b, cutouts, run, tot)) return 1;
+    if (run.sheet) sheet.write(sheet_path);
+  } catch (const std::exception& e) {
+    std::cerr << "rgbd-composite: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << "total (" << split << "): " << tot.sequences << " sequences, " << tot.positives
+            << " frames with a backpack, " << tot.negatives << " without, " << tot.refused << " refused";
+  if (tot.positives) std::cout << ", " << std::setprecision(3) << 1000.0 * tot.cpu_s / tot.positives << " ms CPU a composite";
+  std::cout << "\n";
+  return 0;
+}

@@ -249,19 +249,23 @@ std::optional<Composite> compositeBackpack(const RgbdFrame& bg, const SupportPla
   std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   Rng rng(seed);
   std::string why;
+  // Drawn once, not per try: refusals (a standing bag leaves the image more often) must not
+  // change the mix of poses.
+  Pose pose;
+  pose.lying = rng.chance(o.lying_probability);
+  pose.flip = rng.chance(o.flip_probability);
   for (int t = 1; t <= o.max_tries; ++t) {
+    // A standing bag that fits nowhere (a table seen from under 1 m): lying, lower, for the rest.
+    if (t == o.max_tries / 2 + 1) pose.lying = true;
     const double z = rng.uniform(cand.front().first, cand.back().first);
     auto it = std::lower_bound(cand.begin(), cand.end(), z, [](const auto& c, double v) { return c.first < v; });
     const int at = static_cast<int>(it - cand.begin());
     const int span = std::max(1, static_cast<int>(cand.size()) / 50);
     const int i = std::clamp(at - span + rng.index(2 * span + 1), 0, static_cast<int>(cand.size()) - 1);
-    Pose pose;
     pose.contact_px = cand[static_cast<size_t>(i)].second;
-    pose.lying = rng.chance(o.lying_probability);
     pose.height_m = pose.lying ? rng.uniform(o.lying_min_height_m, o.lying_max_height_m)
                                : rng.uniform(o.min_height_m, o.max_height_m);
     pose.thickness_m = rng.uniform(o.min_thickness_m, o.max_thickness_m);
-    pose.flip = rng.chance(o.flip_probability);
     auto c = renderComposite(bg, plane, cut, pose, o, rng.next(), &why);
     if (c) {
       c->placement.tries = t;

@@ -75,7 +75,8 @@ std::optional<Composite> renderComposite(const RgbdFrame& background, const Supp
                                          const CompositeOptions& options, uint64_t seed, std::string* reason);
 
 /// Samples poses (contact on a random plane pixel with depth in range, height, lying, flip)
-/// until one is accepted, up to max_tries; nothing, with *reason (the last refusal), otherwise.
+/// until one is accepted, up to max_tries (a standing pose not accepted in half of them turns
+/// lying); nothing, with *reason (the last refusal), otherwise.
 std::optional<Composite> compositeBackpack(const RgbdFrame& background, const SupportPlane& plane,
                                            const BackpackCutout& cutout, const CompositeOptions& options,
                                            uint64_t seed, std::string* reason);

@@ -1,8 +1,10 @@
 #include "contact_sheet.hpp"
 
+#include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace rgbd::composite {
 
@@ -11,9 +13,18 @@ void ContactSheet::add(const RgbdFrame& frame, const cv::Rect& box, const std::s
   cv::Mat bgr, color, depth8, depth;
   cv::cvtColor(frame.color, bgr, cv::COLOR_RGB2BGR);
   cv::resize(bgr, color, half, 0, 0, cv::INTER_AREA);
-  cv::Mat metres;
-  frame.depth.convertTo(metres, CV_32F, 0.001);
-  metres.convertTo(depth8, CV_8U, 255.0 / 4.5, -255.0 * 0.5 / 4.5);  // 0.5 m -> 0, 5 m -> 255
+  // The frame's own depth range (2nd to 98th percentile), so that a table at ~1 m shows its shapes.
+  std::vector<uint16_t> valid;
+  for (int v = 0; v < frame.depth.rows; v += 2)
+    for (int u = 0; u < frame.depth.cols; u += 2)
+      if (const uint16_t mm = frame.depth.at<uint16_t>(v, u)) valid.push_back(mm);
+  double lo = 500, hi = 5000;
+  if (valid.size() > 10) {
+    std::sort(valid.begin(), valid.end());
+    lo = valid[valid.size() / 50];
+    hi = std::max(lo + 100.0, static_cast<double>(valid[valid.size() * 49 / 50]));
+  }
+  frame.depth.convertTo(depth8, CV_8U, 255.0 / (hi - lo), -255.0 * lo / (hi - lo));
   cv::applyColorMap(depth8, depth, cv::COLORMAP_JET);
   depth.setTo(cv::Scalar(0, 0, 0), frame.depth == 0);
   cv::resize(depth, depth, half, 0, 0, cv::INTER_NEAREST);

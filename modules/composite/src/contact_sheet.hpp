@@ -1,6 +1,6 @@
 #pragma once
 // A contact sheet of composites for looking at them: per tile the colour with the label box and
-// the depth (colour-mapped, 0.5-5 m, black = no depth) side by side, half size, with a caption.
+// the depth (colour-mapped over the frame's 2nd-98th percentile of depth, black = none) side by side, half size, with a caption.
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>

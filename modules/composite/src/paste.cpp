@@ -151,7 +151,10 @@ void pasteColor(const Sprite& s, const cv::Mat& vis, const CompositeOptions& o, 
   cv::Mat outside(around.size(), CV_8UC1, cv::Scalar(255));
   outside(s.roi - around.tl()).setTo(0, s.hard);
   const double bg = meanLuma(color(around), outside), fg = std::max(1.0, meanLuma(s.rgb, s.hard));
-  pl.gain = std::clamp(std::sqrt(std::max(bg, 1.0) / fg) * rng.uniform(0.85, 1.15), o.min_gain, o.max_gain);
+  // Half a uniform draw, half the brightness ratio (both in the gain range): dark bags on a bright
+  // table get brighter, but not all by the same gain.
+  const double ratio = std::clamp(std::max(bg, 1.0) / fg, o.min_gain, o.max_gain);
+  pl.gain = 0.5 * rng.uniform(o.min_gain, o.max_gain) + 0.5 * ratio;
   pl.color_sd = rng.uniform(o.min_color_sd, o.max_color_sd);
   cv::Mat patch = color(s.roi).clone();  // outside the mask: the background, so the blur mixes with it
   cv::Mat gained;
@@ -204,7 +207,8 @@ std::optional<Composite> renderComposite(const RgbdFrame& bg, const SupportPlane
   const cv::Mat object_roi = objectDepth(s, cam, plane, p, pose.height_m, pose.thickness_m);
   const cv::Mat vis = zTest(object_roi, bg.depth(s.roi), o);
   const int shown = cv::countNonZero(vis);
-  const double fraction = static_cast<double>(shown) / s.total_px;
+  // The warp's interpolation can add a few mask pixels to the resized count: at most 1.
+  const double fraction = std::min(1.0, static_cast<double>(shown) / s.total_px);
   if (fraction < o.min_visible_fraction) return refuse("hidden (" + std::to_string(fraction) + " visible)");
   const cv::Rect box = cv::boundingRect(vis) + s.roi.tl();
   if (box.width < o.min_box_px || box.height < o.min_box_px) return refuse("visible box too small");

@@ -83,6 +83,7 @@ TEST(RealComposite, VisibleBoxLabelAboveTheTable) {
   const auto f = readFrame("pcd:" + path);
   const auto plane = fitSupportPlane(f.depth, f.camera, PlaneFitOptions{}, nullptr);
   ASSERT_TRUE(plane);
+  int hidden_total = 0;
   for (size_t i = 0; i < cutouts.size(); ++i) {
     std::string why;
     const auto c = compositeBackpack(f, *plane, cutouts[i], CompositeOptions{}, 100 + i, &why);
@@ -91,13 +92,25 @@ TEST(RealComposite, VisibleBoxLabelAboveTheTable) {
     EXPECT_GE(c->placement.visible_fraction, 0.4);
     EXPECT_GE(std::min(c->placement.box.width, c->placement.box.height), 12);
     EXPECT_GE(c->placement.distance_m, 0.8);
-    int below = 0;
+    int below = 0, hidden_by_farther = 0, shown_behind = 0;
     for (int v = 0; v < 480; ++v)
-      for (int u = 0; u < 640; ++u)
-        if (c->visible.at<uint8_t>(v, u))
-          below += plane->height(f.camera.backProject(u, v, c->object_m.at<float>(v, u))) < -0.02;
+      for (int u = 0; u < 640; ++u) {
+        const float z = c->object_m.at<float>(v, u);
+        if (z <= 0) continue;
+        const double real = f.depth.at<uint16_t>(v, u) / 1000.0;
+        if (c->visible.at<uint8_t>(v, u)) {
+          below += plane->height(f.camera.backProject(u, v, z)) < -0.02;
+          shown_behind += real > 0 && z > real + 0.05;  // a real surface 5 cm nearer must hide it
+        } else {
+          ++hidden_total;
+          hidden_by_farther += real <= 0 || z < real;  // hidden only by a nearer real surface
+        }
+      }
     EXPECT_EQ(below, 0) << cutouts[i].name;
+    EXPECT_EQ(shown_behind, 0) << cutouts[i].name;
+    EXPECT_EQ(hidden_by_farther, 0) << cutouts[i].name;
   }
+  EXPECT_GT(hidden_total, 0) << "no composite of the 12 was partly hidden by test10's boxes";
 }
 
 TEST(Split, TheYamlIsTheIssuesSplit) {

@@ -136,6 +136,7 @@ TEST(Split, TheYamlIsTheIssuesSplit) {
   EXPECT_TRUE(tinyImageUnseen("images/n02769748_15.JPEG", 5));
   EXPECT_FALSE(tinyImageUnseen("images/n02769748_16.JPEG", 5));
   EXPECT_THROW(tinyImageUnseen("images/n02769748.JPEG", 5), std::invalid_argument);
+  EXPECT_THROW(tinyImageUnseen("images/n02769748_1x.JPEG", 5), std::invalid_argument);
 }
 
 TEST(Split, BadYamlIsRefusedNamingTheFile) {

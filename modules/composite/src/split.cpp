@@ -91,9 +91,10 @@ bool tinyImageUnseen(const std::string& image, int modulus) {
   const size_t us = stem.rfind('_');
   if (us == std::string::npos || us + 1 >= stem.size() || modulus < 1)
     throw std::invalid_argument(image + ": no _<n> index in the name");
-  size_t used = 0;
-  const long n = std::stol(stem.substr(us + 1), &used);
-  if (used != stem.size() - us - 1) throw std::invalid_argument(image + ": no _<n> index in the name");
+  const std::string digits = stem.substr(us + 1);
+  if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+    throw std::invalid_argument(image + ": no _<n> index in the name");
+  const long n = std::stol(digits);
   return n % modulus == 0;
 }
 

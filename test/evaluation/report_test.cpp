@@ -96,8 +96,29 @@ TEST(Report, PageIsSelfContained) {
   EXPECT_EQ(html.find("https://"), std::string::npos);
   EXPECT_NE(html.find("src='data:image/jpeg;base64,AQID'"), std::string::npos);
   EXPECT_NE(html.find("<a href='seq/0.000000.png'>"), std::string::npos);
-  EXPECT_EQ(count(html, "<table>"), 3u);
+  EXPECT_EQ(count(html, "<table>"), 5u);  // Table 1, false positives, outcomes, VOC AP, centre AP
   EXPECT_NE(html.find("<td class='na' title='no labelled frame'>-</td>"), std::string::npos);
+}
+
+TEST(Report, FalsePositivesPerNegativeFrame) {
+  rgbd::Table1 t = table(2);
+  rgbd::OutcomeCounts c;  // "empty": 3 frames without a label, 1 false positive
+  c.add(rgbd::FrameOutcome::kFalsePositive, false);
+  c.add(rgbd::FrameOutcome::kCorrectRejection, false);
+  c.add(rgbd::FrameOutcome::kCorrectRejection, false);
+  t.outcomes["method-0"]["empty"] = c;
+  const std::string html = rgbd::htmlReport(t, {}, "t", "");
+  const size_t section = html.find("<h2>False positives per frame without a label</h2>");
+  ASSERT_NE(section, std::string::npos);
+  const std::string fp = html.substr(section, html.find("<h2>", section + 1) - section);
+  // method-0: "seq<1>" has no negative frame, "empty" 1/3 (red-tinted), and 1/3 over all.
+  EXPECT_NE(fp.find("<th class='row'>method-0</th><td class='na' title='no frame without a label'>-</td>"
+                    "<td style='background:#ffcdcd'>0.33</td><td class='mean' style='background:#ffcdcd'>0.33</td>"),
+            std::string::npos)
+      << fp;
+  // method-1 (paper) has no outcome at all: every cell "-".
+  EXPECT_EQ(count(fp, "title='no frame without a label'>-</td>"), 4u) << fp;
+  EXPECT_NE(fp.find("<th class='row'>method-0</th><td>0</td><td>1</td><td>0</td><td>2</td><td>3</td><td>1</td>"), std::string::npos) << fp;
 }
 
 }  // namespace

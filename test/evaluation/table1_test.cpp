@@ -4,6 +4,9 @@
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/evaluation/table1.hpp"
 
+#include <optional>
+#include <tuple>
+
 namespace {
 
 using rgbd::DetectionMethod;
@@ -160,6 +163,101 @@ TEST(Evaluation, RowsOfAnotherModeAndCsv) {
   EXPECT_NE(csv.find("method,mode,sequence,labelled_frames,frames,fraction,ap_centre,ap_voc\n"), std::string::npos);
   EXPECT_NE(csv.find("multi-scale,fast,s,1,1,1,1,1\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find("multi-scale (paper),paper,s,1,1,0,0,0\n"), std::string::npos) << csv;
+}
+
+}  // namespace
+
+namespace {
+
+// Each frame's outcome per method is known by construction: multi-scale always reports,
+// image-only reports only on frames 0 and 2 (a threshold that found nothing elsewhere).
+TEST(Evaluation, FrameOutcomesRecordsAndFalsePositivesPerNegativeFrame) {
+  rgbd::Table1Builder b({DetectionMethod::kMultiScale, DetectionMethod::kImageOnly});
+  const std::vector<cv::Rect> bag{{100, 100, 100, 100}};
+  const cv::Rect on_bag(120, 120, 40, 40), elsewhere(400, 300, 40, 40);
+  b.beginSequence("a", /*negatives_known=*/true);
+  auto frame = [&](std::optional<cv::Rect> multi, std::optional<cv::Rect> image, const std::vector<cv::Rect>& labels,
+                   double t) {
+    rgbd::DetectionList l;
+    if (multi) l.detections.push_back(det(DetectionMethod::kMultiScale, 0.25f, *multi));
+    if (multi) l.detections.push_back(det(DetectionMethod::kMultiScale, 0.125f, on_bag));  // not the best
+    if (image) l.detections.push_back(det(DetectionMethod::kImageOnly, 0.5f, *image));
+    b.addFrame(l, labels, t);
+  };
+  frame(on_bag, on_bag, bag, 10.5);              // multi found, image found
+  frame(elsewhere, std::nullopt, bag, 11.0);     // multi false positive (wrong place), image missed
+  frame(elsewhere, elsewhere, {}, 11.5);         // both false positives on a negative frame
+  frame(elsewhere, std::nullopt, {}, 12.0);      // multi false positive, image correct rejection
+  b.beginSequence("b");                          // no labels.csv: not scored, no records
+  frame(on_bag, on_bag, {}, 1.0);
+  b.beginSequence("c", true);                    // labelled frames only: no negative frame
+  frame(on_bag, on_bag, bag, 2.0);
+  const rgbd::Table1 t = b.table();
+
+  const rgbd::OutcomeCounts m = t.outcomesOf("multi-scale", "a"), i = t.outcomesOf("image-only", "a");
+  EXPECT_EQ(std::make_tuple(m.found, m.false_positive, m.missed, m.correct_rejection), std::make_tuple(1, 3, 0, 0));
+  EXPECT_EQ(std::make_tuple(i.found, i.false_positive, i.missed, i.correct_rejection), std::make_tuple(1, 1, 1, 1));
+  EXPECT_EQ(m.negative_frames, 2);
+  EXPECT_EQ(m.negative_false_positives, 2);
+  EXPECT_EQ(i.negative_false_positives, 1);
+  EXPECT_DOUBLE_EQ(m.falsePositivesPerNegativeFrame().value(), 1.0);
+  EXPECT_DOUBLE_EQ(i.falsePositivesPerNegativeFrame().value(), 0.5);
+  EXPECT_FALSE(t.outcomesOf("image-only", "c").falsePositivesPerNegativeFrame());
+  EXPECT_EQ(t.outcomesOf("image-only", "b").negative_frames, 0);
+  EXPECT_EQ(t.outcomesAll("image-only").found, 2);  // a and c
+  EXPECT_DOUBLE_EQ(t.fraction.at("image-only").at("a"), 0.5);  // Table 1 as before
+
+  const nlohmann::json j = t.toJson();
+  const nlohmann::json& ji = j["outcomes"]["image-only"];
+  EXPECT_DOUBLE_EQ(ji["false_positives_per_negative_frame"].get<double>(), 0.5);
+  EXPECT_EQ(ji["negative_frames"].get<int>(), 2);
+  EXPECT_EQ(ji["negative_false_positives"].get<int>(), 1);
+  EXPECT_EQ(ji["missed"].get<int>(), 1);
+  EXPECT_EQ(ji["correct_rejection"].get<int>(), 1);
+  EXPECT_TRUE(ji["sequences"]["c"]["false_positives_per_negative_frame"].is_null());
+  EXPECT_DOUBLE_EQ(j["outcomes"]["multi-scale"]["sequences"]["a"]["false_positives_per_negative_frame"].get<double>(), 1.0);
+  EXPECT_EQ(j["methods"]["image-only"].size(), 3u);  // the old keys keep their shape
+
+  const std::string csv = t.framesCsv();
+  EXPECT_EQ(csv,
+            "sequence,timestamp,method,x,y,w,h,score,outcome\n"
+            "a,10.500000,multi-scale,120,120,40,40,0.25,found\n"
+            "a,10.500000,image-only,120,120,40,40,0.5,found\n"
+            "a,11.000000,multi-scale,400,300,40,40,0.25,false_positive\n"
+            "a,11.000000,image-only,,,,,,missed\n"
+            "a,11.500000,multi-scale,400,300,40,40,0.25,false_positive\n"
+            "a,11.500000,image-only,400,300,40,40,0.5,false_positive\n"
+            "a,12.000000,multi-scale,400,300,40,40,0.25,false_positive\n"
+            "a,12.000000,image-only,,,,,,correct_rejection\n"
+            "c,2.000000,multi-scale,120,120,40,40,0.25,found\n"
+            "c,2.000000,image-only,120,120,40,40,0.5,found\n");
+
+  const std::string md = t.toMarkdown();
+  EXPECT_NE(md.find("| multi-scale | 1.00 | - | - | 1.00 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| image-only | 0.50 | - | - | 0.50 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| image-only | 2 | 1 | 1 | 1 | 2 | 1 | 0.50 |\n"), std::string::npos) << md;
+}
+
+TEST(Evaluation, FrameRecordsOfAnotherModeInterleave) {
+  rgbd::Table1Builder fast({DetectionMethod::kMultiScale}), paper({DetectionMethod::kMultiScale});
+  const std::vector<cv::Rect> bag{{100, 100, 100, 100}};
+  rgbd::DetectionList hit;
+  hit.detections.push_back(det(DetectionMethod::kMultiScale, 0.5f, {120, 120, 40, 40}));
+  for (rgbd::Table1Builder* b : {&fast, &paper}) {
+    b->beginSequence("s", true);
+    b->addFrame(b == &fast ? hit : rgbd::DetectionList{}, bag, 1.0);
+    b->addFrame(hit, {}, 2.0);
+  }
+  rgbd::Table1 t = fast.table();
+  t.addRows(paper.table(), " (paper)");
+  EXPECT_EQ(t.framesCsv(),
+            "sequence,timestamp,method,x,y,w,h,score,outcome\n"
+            "s,1.000000,multi-scale,120,120,40,40,0.5,found\n"
+            "s,1.000000,multi-scale (paper),,,,,,missed\n"
+            "s,2.000000,multi-scale,120,120,40,40,0.5,false_positive\n"
+            "s,2.000000,multi-scale (paper),120,120,40,40,0.5,false_positive\n");
+  EXPECT_EQ(t.outcomesAll("multi-scale (paper)").missed, 1);
+  EXPECT_DOUBLE_EQ(t.toJson()["outcomes"]["multi-scale (paper)"]["false_positives_per_negative_frame"].get<double>(), 1.0);
 }
 
 }  // namespace

@@ -47,8 +47,24 @@ std::string legend(const Table1& t, const std::vector<size_t>& colours, size_t i
   return o.str();
 }
 
-std::string table(const Table1& t, const std::map<std::string, std::map<std::string, double>>& values,
-                  const std::string& last_name, const std::map<std::string, double>* last) {
+// Background colour of a false-positive cell: white (0) to red (1).
+std::string fpColour(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "#ff%02x%02x", static_cast<int>(255 - 150 * v), static_cast<int>(255 - 150 * v));
+  return buf;
+}
+
+using Values = std::map<std::string, std::map<std::string, double>>;
+
+// A cell is "-" when its value is NaN or, with `needs_labels`, its sequence has no labelled frame.
+std::string table(const Table1& t, const Values& values, const std::string& last_name,
+                  const std::map<std::string, double>* last, bool needs_labels = true,
+                  std::string (*colour)(double) = cellColour) {
+  auto cell = [&](double v, const char* cls, const char* why) {
+    if (std::isnan(v)) return std::string("<td class='na' title='") + why + "'>-</td>";
+    return std::string("<td") + cls + " style='background:" + colour(v) + "'>" + fmt(v) + "</td>";
+  };
   std::ostringstream o;
   o << "<table><tr><th>method</th>";
   for (const std::string& s : t.sequences) o << "<th>" << htmlEscape(s) << "</th>";
@@ -57,14 +73,39 @@ std::string table(const Table1& t, const std::map<std::string, std::map<std::str
   for (const std::string& m : t.methods) {
     o << "<tr><th class='row'>" << htmlEscape(m) << "</th>";
     for (const std::string& s : t.sequences) {
-      const double v = values.at(m).at(s);
-      if (t.labelled_frames.at(s) == 0)
-        o << "<td class='na' title='no labelled frame'>-</td>";
-      else
-        o << "<td style='background:" << cellColour(v) << "'>" << fmt(v) << "</td>";
+      const bool na = needs_labels && t.labelled_frames.at(s) == 0;
+      o << cell(na ? NAN : values.at(m).at(s), "", needs_labels ? "no labelled frame" : "no frame without a label");
     }
-    if (last) o << "<td class='mean' style='background:" << cellColour(last->at(m)) << "'>" << fmt(last->at(m)) << "</td>";
+    if (last) o << cell(last->at(m), " class='mean'", "no frame without a label");
     o << "</tr>\n";
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
+// False positives per frame without a label, per row and sequence (NaN: no such frame), and over all.
+Values fpPerNegativeFrame(const Table1& t, std::map<std::string, double>& all) {
+  Values v;
+  auto value = [](const OutcomeCounts& c) { return c.falsePositivesPerNegativeFrame().value_or(NAN); };
+  for (const std::string& m : t.methods) {
+    for (const std::string& s : t.sequences) v[m][s] = value(t.outcomesOf(m, s));
+    all[m] = value(t.outcomesAll(m));
+  }
+  return v;
+}
+
+std::string outcomesTable(const Table1& t) {
+  std::ostringstream o;
+  o << "<table><tr><th>method</th><th>found</th><th>false positive</th><th>missed</th><th>correct rejection</th>"
+       "<th>frames without a label</th><th>false positives on them</th><th>per frame without a label</th></tr>\n";
+  for (const std::string& m : t.methods) {
+    const OutcomeCounts c = t.outcomesAll(m);
+    const std::optional<double> fp = c.falsePositivesPerNegativeFrame();
+    o << "<tr><th class='row'>" << htmlEscape(m) << "</th><td>" << c.found << "</td><td>" << c.false_positive
+      << "</td><td>" << c.missed << "</td><td>" << c.correct_rejection << "</td><td>" << c.negative_frames
+      << "</td><td>" << c.negative_false_positives << "</td>"
+      << (fp ? "<td style='background:" + fpColour(*fp) + "'>" + fmt(*fp) + "</td>" : "<td class='na'>-</td>")
+      << "</tr>\n";
   }
   o << "</table>\n";
   return o.str();
@@ -237,6 +278,8 @@ std::string htmlReport(const Table1& t, const std::vector<ExampleFrame>& example
                        const std::string& notes) {
   std::map<std::string, double> means;
   for (const std::string& m : t.methods) means[m] = t.meanFraction(m);
+  std::map<std::string, double> fp_all;
+  const Values fp = fpPerNegativeFrame(t, fp_all);
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>" << htmlEscape(title)
        << "</title>\n<style>\n"
@@ -253,6 +296,13 @@ std::string htmlReport(const Table1& t, const std::vector<ExampleFrame>& example
           "<p>A frame is correct when the centre of the method's best detection lies inside a labelled box "
           "(ARL-TN-0474 section 4). The mean is over the sequences with labelled frames.</p>\n<div class='scroll'>"
        << table(t, t.fraction, "mean", &means) << table1BarChartSvg(t) << "</div>\n"
+       << "<h2>False positives per frame without a label</h2>\n"
+          "<p>Frames of a sequence with labels.csv and no labelled box there, on which the method reported a "
+          "best detection, over those frames (&ldquo;-&rdquo;: no such frame). Then the outcome of the best "
+          "detection on every scored frame: found (centre inside a labelled box), false positive (outside "
+          "every labelled box), missed (a labelled frame without a detection), correct rejection.</p>\n"
+          "<div class='scroll'>"
+       << table(t, fp, "all", &fp_all, false, fpColour) << outcomesTable(t) << "</div>\n"
        << "<h2>Average precision, PASCAL VOC (IoU &ge; " << fmt(t.voc_iou) << ")</h2>\n"
        << "<p>Every hypothesis a method kept after non-maximum suppression, best score first; a hypothesis is "
           "true when it overlaps an unclaimed labelled box by IoU &ge; "

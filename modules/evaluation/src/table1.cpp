@@ -1,20 +1,18 @@
 #include "rgbd/evaluation/table1.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <iomanip>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "rgbd/hog_detector/detector.hpp"
 
 namespace rgbd {
 
 namespace {
-bool inside(const cv::Point2f& c, const cv::Rect& r) {
-  return c.x >= r.x && c.x < r.x + r.width && c.y >= r.y && c.y < r.y + r.height;
-}
-cv::Point2f centreOf(const cv::Rect& b) { return {b.x + b.width * 0.5f, b.y + b.height * 0.5f}; }
 
 std::vector<const Detection*> ofMethodBestFirst(const DetectionList& list, DetectionMethod m) {
   std::vector<const Detection*> hyp;
@@ -31,11 +29,89 @@ std::string csvField(const std::string& s) {
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
+
+void markdownHeader(std::ostream& o, const std::vector<std::string>& sequences, const char* last) {
+  o << "| method |";
+  for (const std::string& s : sequences) o << " " << s << " |";
+  o << " " << last << " |\n|---|";
+  for (size_t i = 0; i <= sequences.size(); ++i) o << "---|";
+  o << "\n";
+}
+
+// The false positives per frame without a label ("-" when there is none), two decimals.
+void fpCell(std::ostream& o, const OutcomeCounts& c) {
+  const std::optional<double> v = c.falsePositivesPerNegativeFrame();
+  if (v) {
+    o << " " << *v << " |";
+  } else {
+    o << " - |";
+  }
+}
+
+std::string outcomesMarkdown(const Table1& t) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(2);
+  o << "\nFalse positives per frame without a label (frames of a sequence with labels.csv and no box there, "
+       "on which the method reported a best detection; \"-\" where there is no such frame):\n\n";
+  markdownHeader(o, t.sequences, "all");
+  for (const std::string& m : t.methods) {
+    o << "| " << m << " |";
+    for (const std::string& s : t.sequences) fpCell(o, t.outcomesOf(m, s));
+    fpCell(o, t.outcomesAll(m));
+    o << "\n";
+  }
+  o << "\nOutcomes of the best detection over all scored frames:\n\n"
+       "| method | found | false positive | missed | correct rejection | frames without a label | "
+       "false positives on them | per frame without a label |\n|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& m : t.methods) {
+    const OutcomeCounts c = t.outcomesAll(m);
+    o << "| " << m << " | " << c.found << " | " << c.false_positive << " | " << c.missed << " | "
+      << c.correct_rejection << " | " << c.negative_frames << " | " << c.negative_false_positives << " |";
+    fpCell(o, c);
+    o << "\n";
+  }
+  return o.str();
+}
+
 }  // namespace
 
-bool centreInside(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
-  const cv::Point2f c = centreOf(box);
-  return std::any_of(labels.begin(), labels.end(), [&](const cv::Rect& r) { return inside(c, r); });
+void OutcomeCounts::add(FrameOutcome outcome, bool labelled) {
+  switch (outcome) {
+    case FrameOutcome::kFound: ++found; break;
+    case FrameOutcome::kFalsePositive: ++false_positive; break;
+    case FrameOutcome::kMissed: ++missed; break;
+    case FrameOutcome::kCorrectRejection: ++correct_rejection; break;
+  }
+  if (labelled) return;
+  ++negative_frames;
+  if (outcome == FrameOutcome::kFalsePositive) ++negative_false_positives;
+}
+
+OutcomeCounts& OutcomeCounts::operator+=(const OutcomeCounts& o) {
+  found += o.found;
+  false_positive += o.false_positive;
+  missed += o.missed;
+  correct_rejection += o.correct_rejection;
+  negative_frames += o.negative_frames;
+  negative_false_positives += o.negative_false_positives;
+  return *this;
+}
+
+std::optional<double> OutcomeCounts::falsePositivesPerNegativeFrame() const {
+  if (negative_frames == 0) return std::nullopt;
+  return static_cast<double>(negative_false_positives) / negative_frames;
+}
+
+nlohmann::json outcomeJson(const OutcomeCounts& c) {
+  nlohmann::json j = {{"found", c.found},
+                      {"false_positive", c.false_positive},
+                      {"missed", c.missed},
+                      {"correct_rejection", c.correct_rejection},
+                      {"negative_frames", c.negative_frames},
+                      {"negative_false_positives", c.negative_false_positives}};
+  const std::optional<double> fp = c.falsePositivesPerNegativeFrame();
+  j["false_positives_per_negative_frame"] = fp ? nlohmann::json(*fp) : nlohmann::json(nullptr);
+  return j;
 }
 
 PrCurve precisionRecall(std::vector<std::pair<float, bool>> scored, int total_positives) {
@@ -80,7 +156,7 @@ std::vector<std::pair<float, bool>> matchVoc(const std::vector<Detection>& hypot
     double best = 0.0;
     int k_best = -1;
     for (size_t k = 0; k < labels.size(); ++k) {
-      const double o = iou(d.box, labels[k]);
+      const double o = boxIou(d.box, labels[k]);
       if (o > best) best = o, k_best = static_cast<int>(k);
     }
     // VOC: the most-overlapped box decides; if it is taken, the hypothesis is a duplicate (false).
@@ -102,11 +178,28 @@ void Table1Builder::beginSequence(const std::string& name, bool negatives_known)
   sequences_.push_back(std::move(s));
 }
 
-void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Rect>& labels) {
+void Table1Builder::addOutcomes(const DetectionList& list, const std::vector<cv::Rect>& labels, double timestamp) {
+  PerSequence& s = sequences_.back();
+  for (DetectionMethod m : methods_) {
+    FrameRecord r;
+    r.sequence = s.name;
+    r.frame = s.frames - 1;
+    r.timestamp = timestamp;
+    r.method = methodName(m);
+    const int b = bestOf(list, m);
+    if (b >= 0) r.box = list.detections[b].box, r.score = list.detections[b].score;
+    r.outcome = classifyFrame(r.box, labels);
+    s.methods[m].outcomes.add(r.outcome, !labels.empty());
+    records_.push_back(std::move(r));
+  }
+}
+
+void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Rect>& labels, double timestamp) {
   if (sequences_.empty()) throw std::logic_error("Table1Builder: beginSequence() first");
   PerSequence& s = sequences_.back();
   ++s.frames;
   if (labels.empty() && !s.negatives_known) return;
+  addOutcomes(list, labels, timestamp);
   for (DetectionMethod m : methods_) {
     std::vector<Detection> own;
     for (const Detection& d : list.detections)
@@ -120,15 +213,12 @@ void Table1Builder::addFrame(const DetectionList& list, const std::vector<cv::Re
   s.positives += static_cast<int>(labels.size());
   for (DetectionMethod m : methods_) {
     PerMethod& pm = s.methods[m];
-    const int b = bestOf(list, m);
-    if (b >= 0 && centreInside(list.detections[b].box, labels)) ++pm.correct;
     // Hypotheses best first claim the labelled boxes their centre falls in; the rest are false.
     std::vector<bool> claimed(labels.size(), false);
     for (const Detection* d : ofMethodBestFirst(list, m)) {
       bool tp = false;
-      const cv::Point2f c = centreOf(d->box);
       for (size_t k = 0; k < labels.size(); ++k)
-        if (!claimed[k] && inside(c, labels[k])) {
+        if (!claimed[k] && centreInsideBox(d->box, labels[k])) {
           claimed[k] = tp = true;
           break;
         }
@@ -151,9 +241,10 @@ Table1 Table1Builder::table() const {
     for (DetectionMethod m : methods_) {
       const PerMethod& pm = s.methods.at(m);
       const std::string name = methodName(m);
-      t.fraction[name][s.name] = s.labelled > 0 ? static_cast<double>(pm.correct) / s.labelled : 0.0;
+      t.fraction[name][s.name] = s.labelled > 0 ? static_cast<double>(pm.outcomes.found) / s.labelled : 0.0;
       t.ap[name][s.name] = averagePrecision(pm.scored, s.positives);
       t.voc_ap[name][s.name] = averagePrecision(pm.voc, s.positives);
+      t.outcomes[name][s.name] = pm.outcomes;
       pooled[m].insert(pooled[m].end(), pm.voc.begin(), pm.voc.end());
     }
   }
@@ -162,7 +253,23 @@ Table1 Table1Builder::table() const {
     t.voc_pr[name] = precisionRecall(pooled[m], t.voc_positives);
     t.voc_ap_all[name] = t.voc_positives > 0 ? averagePrecision(t.voc_pr[name]) : 0.0;
   }
+  t.records = records_;
   return t;
+}
+
+OutcomeCounts Table1::outcomesOf(const std::string& m, const std::string& seq) const {
+  const auto it = outcomes.find(m);
+  if (it == outcomes.end()) return {};
+  const auto c = it->second.find(seq);
+  return c == it->second.end() ? OutcomeCounts{} : c->second;
+}
+
+OutcomeCounts Table1::outcomesAll(const std::string& m) const {
+  OutcomeCounts all;
+  const auto it = outcomes.find(m);
+  if (it != outcomes.end())
+    for (const auto& [seq, c] : it->second) all += c;
+  return all;
 }
 
 double Table1::meanFraction(const std::string& m) const {
@@ -186,7 +293,20 @@ void Table1::addRows(const Table1& other, const std::string& suffix) {
     voc_ap_all[name] = other.voc_ap_all.at(m);
     voc_pr[name] = other.voc_pr.at(m);
     mode[name] = other.mode.count(m) ? other.mode.at(m) : "";
+    if (other.outcomes.count(m)) outcomes[name] = other.outcomes.at(m);
   }
+  for (FrameRecord r : other.records) {
+    r.method += suffix;
+    records.push_back(std::move(r));
+  }
+  // One frame's rows together, in Table 1's row order.
+  auto index = [](const std::vector<std::string>& v, const std::string& x) {
+    return std::find(v.begin(), v.end(), x) - v.begin();
+  };
+  std::stable_sort(records.begin(), records.end(), [&](const FrameRecord& a, const FrameRecord& b) {
+    return std::make_tuple(index(sequences, a.sequence), a.frame, index(methods, a.method)) <
+           std::make_tuple(index(sequences, b.sequence), b.frame, index(methods, b.method));
+  });
 }
 
 nlohmann::json Table1::toJson() const {
@@ -227,18 +347,20 @@ nlohmann::json Table1::toJson() const {
     voc["pr"][m] = {{"recall", r}, {"precision", p}, {"score", sc}, {"hypotheses", c.recall.size()}};
   }
   j["voc"] = voc;
+  j["outcomes"] = nlohmann::json::object();
+  for (const std::string& m : methods) {
+    nlohmann::json o = outcomeJson(outcomesAll(m));
+    o["sequences"] = nlohmann::json::object();
+    if (outcomes.count(m))
+      for (const auto& [seq, c] : outcomes.at(m)) o["sequences"][seq] = outcomeJson(c);
+    j["outcomes"][m] = o;
+  }
   return j;
 }
 
 std::string Table1::toMarkdown() const {
   std::ostringstream o;
-  auto header = [&](const char* last) {
-    o << "| method |";
-    for (const std::string& s : sequences) o << " " << s << " |";
-    o << " " << last << " |\n|---|";
-    for (size_t i = 0; i <= sequences.size(); ++i) o << "---|";
-    o << "\n";
-  };
+  auto header = [&](const char* last) { markdownHeader(o, sequences, last); };
   // A sequence without a labelled frame (seg13-empty) has no fraction or AP: "-", not 0.
   auto cell = [&](const std::map<std::string, std::map<std::string, double>>& table, const std::string& m,
                   const std::string& s) {
@@ -274,7 +396,7 @@ std::string Table1::toMarkdown() const {
   }
   o << "\nFrames (labelled / total):";
   for (const std::string& s : sequences) o << " " << s << " " << labelled_frames.at(s) << "/" << frames.at(s) << ";";
-  o << "\n";
+  o << "\n" << outcomesMarkdown(*this);
   return o.str();
 }
 
@@ -287,6 +409,24 @@ std::string Table1::toCsv() const {
       o << csvField(m) << "," << csvField(mode.count(m) ? mode.at(m) : "") << "," << csvField(s) << ","
         << labelled_frames.at(s) << "," << frames.at(s) << "," << fraction.at(m).at(s) << "," << ap.at(m).at(s) << ","
         << voc_ap.at(m).at(s) << "\n";
+  return o.str();
+}
+
+std::string Table1::framesCsv() const {
+  std::ostringstream o;
+  o << "sequence,timestamp,method,x,y,w,h,score,outcome\n";
+  for (const FrameRecord& r : records) {
+    char ts[64];
+    std::snprintf(ts, sizeof ts, "%.6f", r.timestamp);
+    o << csvField(r.sequence) << "," << ts << "," << csvField(r.method) << ",";
+    if (r.box) {
+      o << r.box->x << "," << r.box->y << "," << r.box->width << "," << r.box->height << ","
+        << std::setprecision(6) << r.score;
+    } else {
+      o << ",,,,";
+    }
+    o << "," << outcomeName(r.outcome) << "\n";
+  }
   return o.str();
 }
 

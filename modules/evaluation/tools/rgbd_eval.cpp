@@ -90,7 +90,8 @@ struct ModeRun {
 int main(int argc, char** argv) {
   CLI::App app{"rgbd-eval: the report's Table 1 (fraction of frames with a correct detection per window scheme) "
                "on labelled sequence folders (TUM layout with labels.csv); writes table1.json, table1.md, "
-               "table1.csv and report.html (self-contained: plots and example frames inline)"};
+               "table1.csv, frames.csv (each method's best detection and its outcome per frame) and report.html "
+               "(self-contained: plots and example frames inline)"};
   rgbd::DetectorOptions detector_options;
   rgbd::addDetectorOptions(app, detector_options);
   rgbd::FrameSegmenterOptions segmenter_options;
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
   int max_frames = 0, examples_per = 2;
   double voc_iou = 0.5, progress_s = 5.0;
   bool draw = false;
-  app.add_option("--out", out_dir, "Output folder: table1.json, table1.md, table1.csv, report.html (and drawings with --draw)")
+  app.add_option("--out", out_dir, "Output folder: table1.json, table1.md, table1.csv, frames.csv, report.html (and drawings with --draw)")
       ->required();
   app.add_option("--modes", modes,
                  "Segmentation modes to run on the same frames, e.g. fast,paper (overrides --mode); with more than "
@@ -193,7 +194,7 @@ int main(int argc, char** argv) {
           const auto t2 = Clock::now();
           r.seg_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
           r.det_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
-          r.table->addFrame(list, labels);
+          r.table->addFrame(list, labels, seq.timestamp(i));
           const std::string tag = k == 0 ? "" : "-" + r.mode;
           const std::string rel = seq.name() + "/" + seq.frameName(i) + tag + ".png";
           cv::Mat drawing;
@@ -262,6 +263,7 @@ int main(int argc, char** argv) {
     write("table1.json", t.toJson().dump(2) + "\n");
     write("table1.md", t.toMarkdown());
     write("table1.csv", t.toCsv());
+    write("frames.csv", t.framesCsv());
     std::string notes = "<p>" + std::to_string(folders.size()) + " sequence(s), " + std::to_string(total) +
                         " frames; segmentation mode(s):";
     for (const ModeRun& r : runs) notes += " " + rgbd::htmlEscape(r.mode);

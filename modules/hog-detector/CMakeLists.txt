@@ -25,29 +25,53 @@ if(RGBD_BUILD_BENCHMARKS)
   target_compile_definitions(bench_hog_detector PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()
 
-# rgbd-train-detector learns the whitened-hog model from generated scenes (synth) segmented
-# by the segmenter library, so it needs both modules in the build.
-if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGBD_MODULES))
+# rgbd-train-detector learns the whitened-hog model from generated scenes (synth) and real
+# composites (composite: the split) segmented by the segmenter library: it needs those modules.
+if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGBD_MODULES AND "composite" IN_LIST RGBD_MODULES))
   # The trainer as a library (training/): it composes the detector, the segmenter and synth.
   add_library(rgbd_detector_training
     training/src/combiner_fit.cpp
     training/src/trainer.cpp
     training/src/sources.cpp)
   target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/training/include)
-  target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_segmenter PRIVATE rgbd_synth spdlog::spdlog yaml-cpp)
+  target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_segmenter PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
   add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp tools/train_evaluate.cpp)
   target_link_libraries(rgbd-train-detector PRIVATE rgbd_detector_training rgbd_synth spdlog::spdlog)
-  # The default model: trained by the build from the project's own generated scenes
-  # (template seeds 11,12, calibration seeds 21,22,23, 8 frames per preset; the evaluation
-  # suite of rgbd-synth --suite is seed 1).
-  set(default_model ${CMAKE_BINARY_DIR}/share/rgbd/whitened_hog_model.json)
+  # The default model, trained by the build: from the project's own generated scenes (template
+  # seeds 11,12, calibration seeds 21,22,23, 8 frames per preset; the evaluation suite of
+  # rgbd-synth --suite is seed 1) and, when the shared real data is there, from the train side
+  # of config/composite.yaml's split: real backpack photos (templates, colour) and composites
+  # of them in real frames (rgbd-composite seed 11 for templates and background, seed 21 for
+  # calibration). The unseen side is never read here.
+  set(share ${CMAKE_BINARY_DIR}/share/rgbd)
+  set(default_model ${share}/whitened_hog_model.json)
+  set(train_configs ${CMAKE_SOURCE_DIR}/config/cloud-filter.yaml ${CMAKE_SOURCE_DIR}/config/segmenter.yaml)
+  set(real_args "")
+  set(real_steps "")
+  set(real_depends "")
+  if(TARGET rgbd-composite AND EXISTS ${RGBD_SHARED_DATA_DIR}/backpacks/instances.csv)
+    set(split ${CMAKE_SOURCE_DIR}/config/composite.yaml)
+    set(composite_args --split train --config ${split} --data-dir ${RGBD_SHARED_DATA_DIR})
+    set(real_steps
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${share}/composites-train-11 ${share}/composites-train-21
+      COMMAND rgbd-composite ${composite_args} --seed 11 --out ${share}/composites-train-11 > ${share}/composites.log
+      COMMAND rgbd-composite ${composite_args} --seed 21 --out ${share}/composites-train-21 >> ${share}/composites.log)
+    set(real_args --split-config ${split} --data-dir ${RGBD_SHARED_DATA_DIR}
+                  --real-templates ${share}/composites-train-11 --real-calib ${share}/composites-train-21)
+    set(real_depends rgbd-composite ${split})
+    message(STATUS "hog-detector: the default model learns from the real data in ${RGBD_SHARED_DATA_DIR} (train split)")
+  else()
+    message(WARNING "hog-detector: no real data at ${RGBD_SHARED_DATA_DIR} (or no rgbd-composite): the default "
+                    "model is trained on generated scenes only and will not find real backpacks")
+  endif()
   add_custom_command(OUTPUT ${default_model}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/rgbd
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${share}
+    ${real_steps}
     COMMAND rgbd-train-detector --out ${default_model}
             --filter-config ${CMAKE_SOURCE_DIR}/config/cloud-filter.yaml
-            --segmenter-config ${CMAKE_SOURCE_DIR}/config/segmenter.yaml
-    DEPENDS rgbd-train-detector ${CMAKE_SOURCE_DIR}/config/cloud-filter.yaml ${CMAKE_SOURCE_DIR}/config/segmenter.yaml
-    COMMENT "Training the default whitened-hog model ${default_model} on generated scenes")
+            --segmenter-config ${CMAKE_SOURCE_DIR}/config/segmenter.yaml ${real_args}
+    DEPENDS rgbd-train-detector ${train_configs} ${real_depends}
+    COMMENT "Training the default whitened-hog model ${default_model}")
   add_custom_target(default-model ALL DEPENDS ${default_model})
 else()
   message(STATUS "hog-detector: rgbd-train-detector and the default model skipped (need the segmenter and synth modules)")

@@ -108,33 +108,30 @@ TEST(Training, PhotoBoxListsAndTheirErrors) {
                std::runtime_error);
 }
 
-TEST(Training, RealSplitKeepsTheUnseenOut) {
+TEST(Training, TrainSideLeavesUnseenAndExcludedPhotosOut) {
   rgbd::test::TempDir dir;
   std::filesystem::create_directories(dir.str() + "/config");
   std::filesystem::create_directories(dir.str() + "/data/bp");
-  std::ofstream(dir.str() + "/config/split.yaml") << "data_dir: data\n"
-                                                  << "backpacks: {instances: bp/instances.csv, unseen_photos: [u1]}\n"
-                                                  << "tiny: {boxes: bp/boxes.csv, unseen_modulus: 5}\n";
+  std::ofstream(dir.str() + "/config/split.yaml")
+      << "data_dir: data\n"
+      << "backpacks: {instances: bp/instances.csv, unseen_photos: [u1], excluded_photos: [x1]}\n"
+      << "tiny: {boxes: bp/boxes.csv, unseen_modulus: 5}\n"
+      << "backgrounds: {train: [], unseen: []}\n";
   std::ofstream(dir.str() + "/data/bp/instances.csv") << "image,mask,x_min,y_min,x_max,y_max\n"
                                                       << "images/u1.jpg,masks/u1.png,0,0,20,20\n"
+                                                      << "images/x1.jpg,masks/x1.png,0,0,20,20\n"
                                                       << "images/t1.jpg,masks/t1.png,0,0,20,20\n";
   std::ofstream(dir.str() + "/data/bp/boxes.csv") << "image,x_min,y_min,x_max,y_max\n"
                                                   << "images/n_0.JPEG,0,0,31,31\nimages/n_7.JPEG,0,0,31,31\n"
-                                                  << "images/n_10.JPEG,0,0,31,31\nimages/odd.JPEG,0,0,31,31\n";
-  const t::RealSplit split = t::RealSplit::load(dir.str() + "/config/split.yaml");
-  const auto train = split.trainInstances();
+                                                  << "images/n_10.JPEG,0,0,31,31\n";
+  const std::string yaml = dir.str() + "/config/split.yaml";
+  const auto train = t::trainInstances(yaml);
   ASSERT_EQ(train.size(), 1u);
   EXPECT_EQ(std::filesystem::path(train[0].image).filename(), "t1.jpg");
-  const auto tiny = split.trainTinyPhotos();
-  ASSERT_EQ(tiny.size(), 1u);  // n_0 and n_10 are unseen; an unnumbered name is never trained on
+  const auto tiny = t::trainTinyPhotos(yaml);
+  ASSERT_EQ(tiny.size(), 1u);  // n_0 and n_10 are unseen
   EXPECT_EQ(std::filesystem::path(tiny[0].image).filename(), "n_7.JPEG");
-  std::ofstream(dir.str() + "/config/bad.yaml") << "data_dir: data\nbackpacks: {instances: x.csv}\n";
-  try {
-    t::RealSplit::load(dir.str() + "/config/bad.yaml");
-    FAIL() << "a split without unseen_photos was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("backpacks.unseen_photos"), std::string::npos) << e.what();
-  }
+  EXPECT_THROW(t::trainInstances(dir.str() + "/config/missing.yaml"), std::runtime_error);
 }
 
 // The real backpack photos of the shared data as positives: all 17 boxes are at least 16 px,

@@ -35,7 +35,7 @@ BackpackCutout cut(const fs::path& image_path, const fs::path& mask_path) {
 }  // namespace
 
 std::vector<BackpackCutout> loadCutouts(const std::string& instances_csv, const std::set<std::string>& unseen_photos,
-                                        bool unseen) {
+                                        bool unseen, const std::set<std::string>& excluded_photos) {
   std::ifstream in(instances_csv);
   if (!in) throw std::runtime_error(instances_csv + ": cannot read the backpack instances");
   const fs::path dir = fs::path(instances_csv).parent_path();
@@ -50,7 +50,7 @@ std::vector<BackpackCutout> loadCutouts(const std::string& instances_csv, const 
     std::string image, mask;
     if (!std::getline(ss, image, ',') || !std::getline(ss, mask, ',') || image.empty() || mask.empty())
       throw std::runtime_error(instances_csv + ":" + std::to_string(row) + ": expected image,mask,...");
-    if ((unseen_photos.count(photoStem(image)) > 0) != unseen) continue;
+    if ((unseen_photos.count(photoStem(image)) > 0) != unseen || excluded_photos.count(photoStem(image))) continue;
     out.push_back(cut(dir / image, dir / mask));
   }
   return out;

@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
   try {
     cfg = loadSplitConfig(config, data_dir);
     if (!fs::is_directory(cfg.data_dir)) throw std::runtime_error("data dir " + cfg.data_dir + " does not exist");
-    cutouts = loadCutouts(cfg.instances_csv, cfg.unseen_photos, run.unseen);
+    cutouts = loadCutouts(cfg.instances_csv, cfg.unseen_photos, run.unseen, cfg.excluded_photos);
     if (cutouts.empty()) throw std::runtime_error(cfg.instances_csv + ": no instance in the " + split + " split");
   } catch (const std::exception& e) {
     std::cerr << "rgbd-composite: " << e.what() << "\n";

@@ -65,6 +65,7 @@ SplitConfig loadSplitConfig(const std::string& yaml_path, const std::string& dat
     if (!bp || !bp["instances"] || !bp["unseen_photos"]) throw std::runtime_error("backpacks: {instances, unseen_photos} missing");
     c.instances_csv = (data / bp["instances"].as<std::string>()).string();
     for (const auto& p : bp["unseen_photos"]) c.unseen_photos.insert(p.as<std::string>());
+    for (const auto& p : bp["excluded_photos"]) c.excluded_photos.insert(p.as<std::string>());
     const YAML::Node tiny = root["tiny"];
     if (!tiny || !tiny["boxes"] || !tiny["unseen_modulus"]) throw std::runtime_error("tiny: {boxes, unseen_modulus} missing");
     c.tiny_boxes_csv = (data / tiny["boxes"].as<std::string>()).string();

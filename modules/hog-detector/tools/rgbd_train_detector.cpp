@@ -25,7 +25,8 @@ namespace {
 
 struct Config {
   std::string out, template_seeds = "11,12", calib_seeds = "21,22,23", presets;
-  std::vector<std::string> photos, background_dirs, real_template_dirs, real_calib_dirs;
+  std::vector<std::string> photos, background_dirs, real_template_dirs, real_background_dirs, real_calib_dirs;
+  bool split_instances = false;
   std::string split_config, data_dir;
   int frames = 8, background_every = 8;
   bool generated_templates = true, bagless_copies = true;
@@ -81,6 +82,10 @@ void addSourceOptions(CLI::App& app, Config& c) {
                  "A labelled sequence folder of real frames, or a folder of them (e.g. rgbd-composite's train split): labelled boxes are "
                  "real positives (and their mirror images), frames without a label real background")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--real-background", c.real_background_dirs,
+                 "A labelled sequence folder of real frames, or a folder of them: only its frames without a label, as "
+                 "background statistics")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--real-calib", c.real_calib_dirs,
                  "A labelled sequence folder of real frames, or a folder of them, for the terms, weights and thresholds")
       ->check(CLI::ExistingDirectory);
@@ -89,6 +94,10 @@ void addSourceOptions(CLI::App& app, Config& c) {
                  "(backpacks/instances.csv, not unseen_photos) and tiny photos (backpacks-32px, n % unseen_modulus != 0) "
                  "become real positives (with their mirror images), their mask pixels bag colour")
       ->check(CLI::ExistingFile);
+  app.add_flag("--split-instances,!--no-split-instances", c.split_instances,
+               "With --split-config: also the train side's masked instance photos (the composites' own backpacks) "
+               "as positives and colour, not only the tiny photos")
+      ->capture_default_str();
   app.add_option("--data-dir", c.data_dir, "The shared real data (default: the split config's data_dir)");
 }
 
@@ -131,6 +140,14 @@ void addModelOptions(CLI::App& app, Config& c) {
   app.add_option("--margin-weight", o.margin_weight,
                  "Weight of a segment's margin over its frame's other segments, per unit of z (< 0: searched, 0 to 2)")
       ->capture_default_str();
+  app.add_option("--direction-shape-max", o.direction_shape_max,
+                 "Direction search: the largest shape weight per unit of z (12 steps from 0)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--direction-colour-max", o.direction_colour_max,
+                 "Direction search: the largest colour weight per unit of z (12 steps from 0)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--min-label-side", o.min_label_side, "Bag boxes thinner than this (pixels) are not positives")
       ->capture_default_str();
   app.add_option("--whitened-min-side", o.min_segment_side, "As hog-detector's: thinner segment boxes are not scored")
@@ -161,10 +178,12 @@ void firstPass(t::Trainer& trainer, const Config& c, const t::GeneratedScenes& s
   }
   for (const std::string& dir : c.real_template_dirs)
     for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, true);
+  for (const std::string& dir : c.real_background_dirs)
+    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, false, false);
   if (!c.split_config.empty()) {
-    const t::RealSplit split = t::RealSplit::load(c.split_config, c.data_dir);
-    record["backpack_photos"] = t::addPhotoPositives(trainer, split.trainInstances());
-    record["tiny_photos"] = t::addPhotoPositives(trainer, split.trainTinyPhotos());
+    if (c.split_instances)
+      record["backpack_photos"] = t::addPhotoPositives(trainer, t::trainInstances(c.split_config, c.data_dir));
+    record["tiny_photos"] = t::addPhotoPositives(trainer, t::trainTinyPhotos(c.split_config, c.data_dir));
     record["split_config"] = c.split_config;
   }
   for (const std::string& path : c.photos) trainer.addPhotoTemplate(rgbd::loadPrototype(path), "photo: " + path);
@@ -187,6 +206,7 @@ int train(const Config& c) {
                            {"bagless_copies", c.bagless_copies},   {"segmenter_mode", c.segmenter.mode}};
   firstPass(trainer, c, {presets, tseeds, c.frames, c.bagless_copies}, record);
   if (!c.real_template_dirs.empty()) record["real_template_dirs"] = c.real_template_dirs;
+  if (!c.real_background_dirs.empty()) record["real_background_dirs"] = c.real_background_dirs;
   // Second pass: the calibration frames, segmented as the pipeline does.
   rgbd::FrameSegmenter segmenter(c.segmenter.load());
   if (!cseeds.empty()) t::addGeneratedCalibrationFrames(trainer, segmenter, {presets, cseeds, c.frames, c.bagless_copies});

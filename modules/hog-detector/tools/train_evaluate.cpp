@@ -9,22 +9,13 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "rgbd/detection_metrics.hpp"
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
 #include "rgbd/sequence_folder.hpp"
 
 namespace w = rgbd::whitened;
 
-namespace {
-
-bool centreIn(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
-  const double cx = box.x + box.width * 0.5, cy = box.y + box.height * 0.5;
-  for (const cv::Rect& l : labels)
-    if (cx >= l.x && cx < l.x + l.width && cy >= l.y && cy < l.y + l.height) return true;
-  return false;
-}
-
-}  // namespace
 
 // The whitened-hog detector as hog-detector runs it (HogDetector, NMS, threshold) on sequence folders.
 int evaluate(const std::string& model_path, const std::string& terms, double threshold,
@@ -57,19 +48,19 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
       for (const auto& l : seq.labels(i)) labels.push_back(l.box);
       labels.empty() ? ++bagless : ++labelled;
       for (const rgbd::Detection& d : list.detections)
-        if (!centreIn(d.box, labels)) ++fp;  // every reported hypothesis outside the labels
+        if (!rgbd::centreInside(d.box, labels)) ++fp;  // every reported hypothesis outside the labels
       if (per_frame) {
         // The best hypothesis, and the best one on the bag: how far the threshold is from each.
         const rgbd::Detection* on_bag = nullptr;
         for (const rgbd::Detection& d : list.detections)
-          if (centreIn(d.box, labels) && (!on_bag || d.score > on_bag->score)) on_bag = &d;
+          if (rgbd::centreInside(d.box, labels) && (!on_bag || d.score > on_bag->score)) on_bag = &d;
         std::printf("  %s frame %zu: best ", seq.name().c_str(), i);
         if (list.best < 0) {
           std::printf("none");
         } else {
           const rgbd::Detection& b = list.detections[list.best];
           std::printf("p %.3f z %.1f at %d,%d %dx%d%s", b.score, b.hog_score, b.box.x, b.box.y, b.box.width,
-                      b.box.height, centreIn(b.box, labels) ? " (bag)" : "");
+                      b.box.height, rgbd::centreInside(b.box, labels) ? " (bag)" : "");
         }
         if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->hog_score);
         std::vector<float> zs;
@@ -79,7 +70,7 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
         std::printf("\n");
       }
       if (list.best < 0) continue;
-      const bool ok = centreIn(list.detections[list.best].box, labels);
+      const bool ok = rgbd::centreInside(list.detections[list.best].box, labels);
       if (!labels.empty() && ok) ++correct;
       if (labels.empty()) ++fp_bagless;
     }

@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <yaml-cpp/yaml.h>
 
+#include "rgbd/composite/split.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "rgbd/synth/generator.hpp"
 
@@ -108,13 +108,13 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
   return n;
 }
 
-void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip) {
+void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives) {
   const SequenceFolder seq = SequenceFolder::open(folder);
   for (size_t i = 0; i < seq.size(); ++i) {
     const RgbdFrame frame = seq.load(i);
     if (seq.labels(i).empty())
       trainer.addBackground(frame.color);
-    else
+    else if (positives)
       trainer.addPositives(frame.color, boxesOf(seq.labels(i)), true, flip);
   }
 }
@@ -167,72 +167,34 @@ int addPhotoPositives(Trainer& trainer, const std::vector<PhotoBox>& photos) {
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
     const cv::Rect box = p.box & cv::Rect(0, 0, rgb.cols, rgb.rows);
     trainer.addPositives(rgb, {box}, true, true);
-    if (!p.mask.empty()) {
-      const cv::Mat mask = cv::imread(p.mask, cv::IMREAD_GRAYSCALE);
+    cv::Mat mask;
+    if (p.mask.empty()) {
+      // No mask: the middle of the box (its border is often background).
+      mask = cv::Mat::zeros(rgb.size(), CV_8U);
+      const cv::Rect inner(box.x + box.width / 5, box.y + box.height / 5, box.width * 3 / 5, box.height * 3 / 5);
+      mask(inner).setTo(255);
+    } else {
+      mask = cv::imread(p.mask, cv::IMREAD_GRAYSCALE);
       if (mask.size() != rgb.size()) throw std::runtime_error("mask '" + p.mask + "': missing or not the photo's size");
-      trainer.addColourExamples(rgb, mask);
     }
+    trainer.addColourExamples(rgb, mask);
     ++n;
   }
   return n;
 }
 
-int imageNumber(const std::string& name) {
-  const size_t u = name.rfind('_'), d = name.rfind('.');
-  if (u == std::string::npos || d == std::string::npos || d <= u + 1) return -1;
-  try {
-    size_t used = 0;
-    const int n = std::stoi(name.substr(u + 1, d - u - 1), &used);
-    return used == d - u - 1 && n >= 0 ? n : -1;
-  } catch (const std::exception&) {
-    return -1;
-  }
+std::vector<PhotoBox> trainInstances(const std::string& split_yaml, const std::string& data_dir) {
+  const composite::SplitConfig split = composite::loadSplitConfig(split_yaml, data_dir);
+  return readInstanceBoxes(split.instances_csv, [&](const std::string& name) {
+    return split.trainPhoto(std::filesystem::path(name).stem().string());
+  });
 }
 
-RealSplit RealSplit::load(const std::string& yaml, const std::string& data_dir) {
-  namespace fs = std::filesystem;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("split config '" + yaml + "': " + e.what());
-  }
-  auto need = [&](const YAML::Node& n, const std::string& key) {
-    if (!n) throw std::runtime_error("split config '" + yaml + "': no '" + key + "'");
-    return n;
-  };
-  RealSplit s;
-  try {
-    const fs::path root_dir = fs::absolute(yaml).parent_path().parent_path();
-    s.data_dir = data_dir.empty() ? (root_dir / need(root["data_dir"], "data_dir").as<std::string>()).string() : data_dir;
-    s.instances_csv = (fs::path(s.data_dir) / need(root["backpacks"]["instances"], "backpacks.instances").as<std::string>()).string();
-    s.unseen_photos = need(root["backpacks"]["unseen_photos"], "backpacks.unseen_photos").as<std::vector<std::string>>();
-    s.tiny_csv = (fs::path(s.data_dir) / need(root["tiny"]["boxes"], "tiny.boxes").as<std::string>()).string();
-    s.tiny_unseen_modulus = need(root["tiny"]["unseen_modulus"], "tiny.unseen_modulus").as<int>();
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("split config '" + yaml + "': " + e.what());
-  }
-  if (s.tiny_unseen_modulus < 1)
-    throw std::runtime_error("split config '" + yaml + "': tiny.unseen_modulus must be >= 1");
-  return s;
-}
-
-bool RealSplit::unseenPhoto(const std::string& image_name) const {
-  const std::string stem = std::filesystem::path(image_name).stem().string();
-  return std::find(unseen_photos.begin(), unseen_photos.end(), stem) != unseen_photos.end();
-}
-
-bool RealSplit::unseenTiny(const std::string& image_name) const {
-  const int n = imageNumber(image_name);
-  return n < 0 || n % tiny_unseen_modulus == 0;  // an unnumbered image is never trained on
-}
-
-std::vector<PhotoBox> RealSplit::trainInstances() const {
-  return readInstanceBoxes(instances_csv, [this](const std::string& name) { return !unseenPhoto(name); });
-}
-
-std::vector<PhotoBox> RealSplit::trainTinyPhotos() const {
-  return readPhotoBoxes(tiny_csv, [this](const std::string& name) { return !unseenTiny(name); });
+std::vector<PhotoBox> trainTinyPhotos(const std::string& split_yaml, const std::string& data_dir) {
+  const composite::SplitConfig split = composite::loadSplitConfig(split_yaml, data_dir);
+  return readPhotoBoxes(split.tiny_boxes_csv, [&](const std::string& name) {
+    return !composite::tinyImageUnseen(name, split.tiny_unseen_modulus);
+  });
 }
 
 }  // namespace rgbd::training

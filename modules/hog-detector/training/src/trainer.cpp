@@ -10,28 +10,13 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "rgbd/detection_metrics.hpp"
+
 
 namespace rgbd::training {
 
 namespace w = rgbd::whitened;
 
-namespace {
-
-// TODO(merge): common's detection metrics replace these two.
-double iou(const cv::Rect& a, const cv::Rect& b) {
-  const double i = (a & b).area();
-  const double u = static_cast<double>(a.area()) + b.area() - i;
-  return u > 0 ? i / u : 0;
-}
-
-bool centreInside(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
-  const double cx = box.x + box.width * 0.5, cy = box.y + box.height * 0.5;
-  for (const cv::Rect& l : labels)
-    if (cx >= l.x && cx < l.x + l.width && cy >= l.y && cy < l.y + l.height) return true;
-  return false;
-}
-
-}  // namespace
 
 std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const std::vector<double>& other_counts) {
   std::vector<double> hp(bag_counts.size()), hn(other_counts.size());
@@ -190,7 +175,7 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     smp.box = s.box;
     smp.window_in_label = centreInside(s.box, labels);
     double best_iou = 0;
-    for (const cv::Rect& l : labels) best_iou = std::max(best_iou, iou(sg.bbox, l));
+    for (const cv::Rect& l : labels) best_iou = std::max(best_iou, boxIou(sg.bbox, l));
     smp.positive = centreInside(sg.bbox, labels) && best_iou >= 0.3;
     smp.negative = !centreInside(sg.bbox, labels) && best_iou < 0.1;
     smp.shape_features = w::shapeFeatures(sg);
@@ -286,8 +271,8 @@ w::Combiner Trainer::fitCombiner(int terms, nlohmann::json& subsets) const {
     // frames instead, by the threshold objective, smoothed over neighbouring grid points so
     // that a lucky single point does not win; then its scale and bias are refitted on the
     // segments, so that p stays a segment probability.
-    const std::vector<double> ws = (terms & w::kShapeTerm) ? grid(0, 3, 0.25) : std::vector<double>{0};
-    const std::vector<double> wc = (terms & w::kColourTerm) ? grid(0, 6, 0.5) : std::vector<double>{0};
+    const std::vector<double> ws = (terms & w::kShapeTerm) ? grid(0, options_.direction_shape_max, options_.direction_shape_max / 12) : std::vector<double>{0};
+    const std::vector<double> wc = (terms & w::kColourTerm) ? grid(0, options_.direction_colour_max, options_.direction_colour_max / 12) : std::vector<double>{0};
     const std::vector<double> wm =
         options_.margin_weight >= 0 ? std::vector<double>{options_.margin_weight} : grid(0, 2, 0.25);
     const Direction d = chooseDirection(ws, wc, wm, samples_, frames_, options_.objective);

@@ -22,6 +22,6 @@ std::string photoStem(const std::string& path);
 /// (unseen = true) or is not (unseen = false) in unseen_photos. Throws std::runtime_error with
 /// a one-line reason naming the file when the csv, an image or a mask cannot be read or is empty.
 std::vector<BackpackCutout> loadCutouts(const std::string& instances_csv, const std::set<std::string>& unseen_photos,
-                                        bool unseen);
+                                        bool unseen, const std::set<std::string>& excluded_photos = {});
 
 }  // namespace rgbd::composite

@@ -19,6 +19,11 @@ struct SplitConfig {
   std::string data_dir;                ///< absolute or relative to the working directory
   std::string instances_csv;           ///< data_dir/backpacks/instances.csv
   std::set<std::string> unseen_photos; ///< photo stems whose instances are unseen
+  /// Photo stems neither side uses (optional key backpacks.excluded_photos): a split nested in
+  /// the train side, for choosing a model, leaves the real unseen photos out this way.
+  std::set<std::string> excluded_photos;
+  /// True when the trainer may use a photo: neither unseen nor excluded.
+  bool trainPhoto(const std::string& stem) const { return !unseen_photos.count(stem) && !excluded_photos.count(stem); }
   std::string tiny_boxes_csv;          ///< data_dir/backpacks-32px/boxes.csv
   int tiny_unseen_modulus = 5;         ///< n02769748_<n>.JPEG is unseen when n % modulus == 0
   std::vector<Background> train, unseen;

@@ -33,8 +33,8 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
 std::vector<std::string> expandSequenceFolders(const std::string& path);
 
 /// First pass over a sequence folder: frames without a label feed the background statistics
-/// (real backgrounds), labelled boxes are real positives (mirrored too when `flip`).
-void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip);
+/// (real backgrounds), labelled boxes are real positives (mirrored too when `flip`) when `positives`.
+void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives = true);
 /// Second pass over a sequence folder (real frames). Returns the frames added.
 int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder);
 
@@ -51,29 +51,14 @@ std::vector<PhotoBox> readInstanceBoxes(const std::string& csv, const std::funct
 std::vector<PhotoBox> readPhotoBoxes(const std::string& csv, const std::function<bool(const std::string&)>& keep);
 
 /// Positives from photos: each box (and its mirror) as a real positive window (boxes thinner than the
-/// trainer's min_label_side are skipped); masked pixels as bag colour. Returns the photos read;
+/// trainer's min_label_side are skipped); masked pixels (no mask: the middle 3/5 of the box) as bag colour. Returns the photos read;
 /// throws naming an unreadable image or a mask of another size.
 int addPhotoPositives(Trainer& trainer, const std::vector<PhotoBox>& photos);
 
-/// The split of the real material into train and unseen (config/composite.yaml, which rgbd-composite
-/// reads too): the trainer takes only the train side.
-struct RealSplit {
-  std::string data_dir;                   ///< absolute or relative to the working directory
-  std::string instances_csv, tiny_csv;    ///< under data_dir
-  std::vector<std::string> unseen_photos; ///< photo stems, e.g. "cocomini_000000215657"
-  int tiny_unseen_modulus = 5;            ///< tiny photo n is unseen when n % this == 0
-
-  /// Reads the YAML; data_dir "" = the file's data_dir, relative to the parent of the file's folder
-  /// (the project root). Throws std::runtime_error naming the file and the key.
-  static RealSplit load(const std::string& yaml, const std::string& data_dir = "");
-  bool unseenPhoto(const std::string& image_name) const;
-  bool unseenTiny(const std::string& image_name) const;
-  /// The train side: instances of photos not unseen; tiny photos not unseen.
-  std::vector<PhotoBox> trainInstances() const;
-  std::vector<PhotoBox> trainTinyPhotos() const;
-};
-
-/// The number n of an image name like "n02769748_<n>.JPEG" (-1 when there is none).
-int imageNumber(const std::string& name);
+/// The train side of the real material's split (config/composite.yaml, rgbd/composite/split.hpp):
+/// instances of photos neither unseen nor excluded, and tiny photos not unseen. Throws
+/// std::runtime_error naming the file on a bad split or list.
+std::vector<PhotoBox> trainInstances(const std::string& split_yaml, const std::string& data_dir = "");
+std::vector<PhotoBox> trainTinyPhotos(const std::string& split_yaml, const std::string& data_dir = "");
 
 }  // namespace rgbd::training

@@ -37,6 +37,8 @@ struct TrainerOptions {
   int min_label_side = 16;                    ///< thinner labelled boxes (pixels) are not positives
   int min_segment_side = 12;                  ///< as hog-detector's --whitened-min-side
   double margin_weight = -1;                  ///< < 0: searched 0..2 with the direction
+  /// The direction search's range of the shape and colour weights per unit of z (12 steps each).
+  double direction_shape_max = 3.0, direction_colour_max = 6.0;
   /// Extra weight of colour pixels from photo masks (addColourExamples) against segment pixels.
   double photo_colour_weight = 1.0;
   ThresholdObjective objective;

@@ -15,8 +15,12 @@ target_compile_definitions(rgbd_hog_detector PRIVATE
   RGBD_DEFAULT_PROTOTYPE="${CMAKE_BINARY_DIR}/share/rgbd/prototype_backpack.png"
   RGBD_DEFAULT_MODEL="${CMAKE_BINARY_DIR}/share/rgbd/whitened_hog_model.json")
 
+# rgbd_hog_detector_node: the node (DetectorNode) on LcmNode, for the program and its tests.
+add_library(rgbd_hog_detector_node src/detector_node.cpp)
+target_link_libraries(rgbd_hog_detector_node PUBLIC rgbd_hog_detector rgbd_node PRIVATE spdlog::spdlog)
+
 add_executable(hog-detector src/main.cpp)
-target_link_libraries(hog-detector PRIVATE rgbd_hog_detector rgbd_node)
+target_link_libraries(hog-detector PRIVATE rgbd_hog_detector_node)
 
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,6 +1,6 @@
 # rgbd-viewer: software-rendered pictures of frames, segments and detections (report Figures 1 and 3).
-# rgbd_viewer has no LCM (rendering, joining); rgbd_viewer_node wires it to LcmNode for the node and its tests.
-add_library(rgbd_viewer src/render.cpp src/frame_joiner.cpp)
+# rgbd_viewer has no LCM (rendering); rgbd_viewer_node wires it to LcmNode for the node and its tests.
+add_library(rgbd_viewer src/render.cpp)
 target_include_directories(rgbd_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_viewer PUBLIC rgbd_core)
 

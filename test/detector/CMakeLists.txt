@@ -1,12 +1,12 @@
 rgbd_add_test(NAME hog_detector_test
-  SOURCES hog_test.cpp detector_test.cpp joiner_test.cpp whitened_test.cpp
+  SOURCES hog_test.cpp detector_test.cpp whitened_test.cpp
   LIBS rgbd_hog_detector
   TIMEOUT 120)
 
-# The node over udpm in a private network namespace (skips without one).
+# DetectorNode over memq://, and the program over udpm in a private network namespace (skips without one).
 rgbd_add_test(NAME hog_detector_node_test
   SOURCES node_test.cpp
-  LIBS rgbd_hog_detector PkgConfig::LCM
+  LIBS rgbd_hog_detector_node PkgConfig::LCM
   LABELS integration
   TIMEOUT 60)
 

@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "rgbd-viewer: joins frames, segments and detections by seq and renders each as a panel: the colour image "
+      "rgbd-viewer: joins frames, segments and detections by seq and utime and renders each as a panel: the colour image "
       "with segment and detection boxes, the segment labels, and the segmented cloud from a virtual viewpoint "
       "with the best detection as a red sphere (report Figures 1 and 3). Writes PNGs (headless) or shows a window.");
   rgbd::NodeOptions node_options;

@@ -88,8 +88,8 @@ std::string problem(const ViewerNodeOptions& o) {
 ViewerNode::ViewerNode(LcmNode& node, ViewerNodeOptions options)
     : node_(node),
       options_(std::move(options)),
-      joiner_(FrameJoiner::Options{!options_.segments_channel.empty(), !options_.detections_channel.empty(),
-                                   size_t(std::max(1, options_.join_buffer))}) {
+      joiner_(FrameJoinerOptions{!options_.segments_channel.empty(), !options_.detections_channel.empty(),
+                                 size_t(std::max(1, options_.join_buffer)), size_t(std::max(1, options_.join_buffer))}) {
   if (const std::string why = problem(options_); !why.empty()) throw std::runtime_error(why);
   options_.every = std::max(1, options_.every);
   PanelOptions& p = options_.panel;
@@ -195,7 +195,7 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
   if (joined_++ % options_.every != 0 || done()) return;
   // Called from LCM's C callback: nothing may escape from here.
   try {
-    const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segmentation ? &*joined->segmentation : nullptr,
+    const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segments ? &*joined->segments : nullptr,
                                             joined->detections ? &*joined->detections : nullptr,
                                             truthFor(joined->frame.utime), options_.panel));
     if (options_.display) {

@@ -1,6 +1,6 @@
 #pragma once
 // The LCM side of rgbd-viewer: subscribes frames, segments and detections,
-// joins them by seq and writes one panel PNG per Nth joined frame (or shows it
+// joins them by seq and utime and writes one panel PNG per Nth joined frame (or shows it
 // in a HighGUI window). Kept out of main.cpp so tests drive it in-process over memq://.
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -8,18 +8,22 @@
 #include <string>
 #include <vector>
 
+#include "rgbd/frame_joiner.hpp"
 #include "rgbd/lcm_node.hpp"
-#include "rgbd/viewer/frame_joiner.hpp"
 #include "rgbd/viewer/render.hpp"
 
 namespace rgbd::viewer {
+
+/// A frame with its segments and detections (each absent when its channel is off).
+using ViewerJoiner = FrameJoiner<RgbdFrame, Segmentation, DetectionList>;
+using JoinedFrame = ViewerJoiner::Joined;
 
 struct ViewerNodeOptions {
   std::string frame_channel = kFrameChannel;
   std::string segments_channel = kSegmentsChannel;      ///< "" = do not wait for segments
   std::string detections_channel = kDetectionsChannel;  ///< "" = do not wait for detections
   int queue = 4;              ///< messages LCM queues per channel before it drops old ones
-  int join_buffer = 8;        ///< sequence numbers waiting for their missing parts
+  int join_buffer = 8;        ///< frames waiting for their missing parts (and as many parts waiting for their frame)
   std::string out_dir = "rgbd-viewer-out";
   int every = 1;              ///< render every Nth joined frame
   bool display = false;       ///< HighGUI window instead of PNG files
@@ -46,7 +50,7 @@ class ViewerNode {
   int64_t joined() const { return joined_; }
   int64_t rendered() const { return rendered_; }
   const std::string& lastWritten() const { return last_written_; }
-  const FrameJoiner& joiner() const { return joiner_; }
+  const ViewerJoiner& joiner() const { return joiner_; }
   /// True once max_frames panels were rendered.
   bool done() const { return options_.max_frames > 0 && rendered_ >= options_.max_frames; }
 
@@ -67,7 +71,7 @@ class ViewerNode {
 
   LcmNode& node_;
   ViewerNodeOptions options_;
-  FrameJoiner joiner_;
+  ViewerJoiner joiner_;
   int64_t joined_ = 0, rendered_ = 0, dropped_reported_ = 0;
   std::string last_written_;
   std::map<int64_t, std::vector<BoxLabel>> truth_;  // by capture time, microseconds

@@ -10,10 +10,6 @@ add_library(rgbd_synth
 target_include_directories(rgbd_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_synth PUBLIC rgbd_core)
 
-if(EXISTS ${CMAKE_SOURCE_DIR}/common/include/rgbd/sequence_folder.hpp)
-  set(RGBD_HAVE_SEQUENCE_FOLDER ON)
-endif()
-
 add_executable(rgbd-synth src/main.cpp)
 target_link_libraries(rgbd-synth PRIVATE rgbd_synth rgbd_node spdlog::spdlog)
 

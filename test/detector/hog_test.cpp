@@ -20,6 +20,10 @@ cv::HOGDescriptor openCvHog(double win_sigma) {
                            cv::HOGDescriptor::L2Hys, 0.2, false, cv::HOGDescriptor::DEFAULT_NLEVELS, false);
 }
 
+// kOpenCv agrees with OpenCV to float rounding: measured max abs differences 1.2e-7 (grey
+// 200x160) to 2.1e-7 (TUM 640x480), a few ulps of values up to 1 (hog-detector README).
+constexpr double kFloatRounding = 5e-7;
+
 struct Agreement {
   double max_abs = 0;
   double correlation = 0;
@@ -61,21 +65,23 @@ TEST(Hog, OpenCvWeightingMatchesCvHogDescriptorOnSyntheticImage) {
   const Agreement a = compare(image, HogParams{}, -1);  // cv default winSigma = 4
   std::cout << "kOpenCv vs cv::HOGDescriptor (synthetic 320x240, " << a.n << " values): max abs diff "
             << a.max_abs << ", correlation " << a.correlation << "\n";
-  EXPECT_LT(a.max_abs, 1e-4);
+  EXPECT_LT(a.max_abs, kFloatRounding);
   EXPECT_GT(a.correlation, 0.999999);
 }
 
 TEST(Hog, OpenCvWeightingMatchesCvHogDescriptorWhenWidthIsNotAMultipleOfFour) {
   // OpenCV breaks channel ties differently in its SIMD body and its scalar tail.
   const Agreement a = compare(rgbd::detector_test::texturedImage({326, 250}, 8), HogParams{}, -1);
-  EXPECT_LT(a.max_abs, 1e-4);
+  std::cout << "kOpenCv vs cv::HOGDescriptor (synthetic 326x250): max abs diff " << a.max_abs << "\n";
+  EXPECT_LT(a.max_abs, kFloatRounding);
 }
 
 TEST(Hog, OpenCvWeightingMatchesCvHogDescriptorOnGreyImage) {
   cv::Mat grey;
   cv::cvtColor(rgbd::detector_test::texturedImage({200, 160}, 3), grey, cv::COLOR_RGB2GRAY);
   const Agreement a = compare(grey, HogParams{}, -1);
-  EXPECT_LT(a.max_abs, 1e-4);
+  std::cout << "kOpenCv vs cv::HOGDescriptor (grey 200x160): max abs diff " << a.max_abs << "\n";
+  EXPECT_LT(a.max_abs, kFloatRounding);
 }
 
 TEST(Hog, OpenCvWeightingMatchesCvHogDescriptorOnRealFrame) {
@@ -85,7 +91,7 @@ TEST(Hog, OpenCvWeightingMatchesCvHogDescriptorOnRealFrame) {
   const Agreement a = compare(image, HogParams{}, -1);
   std::cout << "kOpenCv vs cv::HOGDescriptor (TUM 640x480, " << a.n << " values): max abs diff " << a.max_abs
             << ", correlation " << a.correlation << "\n";
-  EXPECT_LT(a.max_abs, 1e-4);
+  EXPECT_LT(a.max_abs, kFloatRounding);
 }
 
 TEST(Hog, CellSharedWeightingAgreesCloselyWithUnweightedCvHog) {

@@ -86,7 +86,9 @@ class LcmNode {
 
   /// Handles messages for up to `timeout_ms` and sends the heartbeat when due.
   void spinOnce(int timeout_ms = 50);
-  /// spinOnce until SIGINT/SIGTERM; returns the process exit code.
+  /// spinOnce until SIGINT/SIGTERM (or requestStop, or the end of a file:// log), then
+  /// sends a last heartbeat (STOPPING) and logs the counters. Returns 0: a stop is
+  /// the normal end of a node, and main can return it as the exit code.
   int run();
   /// False once SIGINT or SIGTERM arrived (or requestStop was called).
   bool ok() const;
@@ -101,7 +103,6 @@ class LcmNode {
   int64_t handlingSince() const { return handling_since_; }
   void setState(int8_t state) { state_ = state; }
   const NodeCounters& counters() const { return counters_; }
-  const std::string& url() const { return url_; }
   lcm::LCM& lcm() { return *lcm_; }
   /// Sends the heartbeat now.
   void publishStatus();

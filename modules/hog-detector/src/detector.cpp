@@ -156,8 +156,6 @@ void HogDetector::setPrototypes(const std::vector<Prototype>& prototypes) {
   prototypes_ = std::move(prepared);
 }
 
-cv::Size HogDetector::windowSize(size_t p, size_t s) const { return prototypes_.at(p).scaled.at(s).size; }
-
 float HogDetector::windowScore(const hog::BlockGrid& grid, const ScaledPrototype& sp, int cx, int cy) {
   const int cols = grid.cellCols() - (sp.grid.cols() + 1) + 1, rows = grid.cellRows() - (sp.grid.rows() + 1) + 1;
   std::vector<float>& map = score_cache_[&sp];
@@ -218,14 +216,6 @@ void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp
       d.box = cv::Rect(cx * kCellSize, cy * kCellSize, wc * kCellSize, hc * kCellSize);
       out.push_back(d);
     }
-}
-
-std::vector<Detection> HogDetector::hypotheses(DetectionMethod method, const cv::Mat& color,
-                                               const hog::BlockGrid& grid, const Segmentation& segmentation) {
-  score_cache_.clear();  // another frame's grid, maybe
-  std::vector<Detection> out = hypothesesImpl(method, color, grid, segmentation);
-  score_cache_.clear();
-  return out;
 }
 
 std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const cv::Mat& color,

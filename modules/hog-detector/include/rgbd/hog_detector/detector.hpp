@@ -112,18 +112,11 @@ class HogDetector {
   /// naming the prototype when one is unusable (see prototypeProblem). At least one.
   void setPrototypes(const std::vector<Prototype>& prototypes);
   size_t prototypeCount() const { return prototypes_.size(); }
-  /// The window size (pixels) of prototype p at scale index s (see scales()).
-  cv::Size windowSize(size_t p, size_t s) const;
-  const std::vector<double>& scales() const { return scales_; }
 
   /// Runs every configured method. `color` is the frame's CV_8UC3 image; segments'
   /// boxes are on its pixel grid. Deterministic: the same inputs give the same list.
   DetectionList detect(const cv::Mat& color, const Segmentation& segmentation);
   DetectionList detect(const RgbdFrame& frame, const Segmentation& segmentation);
-
-  /// As detect(), one method only, before NMS (every hypothesis of the method).
-  std::vector<Detection> hypotheses(DetectionMethod method, const cv::Mat& color, const hog::BlockGrid& frame_grid,
-                                    const Segmentation& segmentation);
 
   const DetectorParams& params() const { return params_; }
   const DetectorStats& stats() const { return stats_; }

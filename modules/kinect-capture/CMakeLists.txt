@@ -9,16 +9,22 @@ add_library(rgbd_capture
   src/frame_source.cpp
   src/file_sources.cpp
   src/openni2_source.cpp
+  src/oni_records.cpp
   src/freenect_source.cpp
   src/encoding_options.cpp
-  src/synthetic_source.cpp)
+  src/synthetic_source.cpp
+  src/pacer.cpp)
 target_include_directories(rgbd_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rgbd_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(rgbd_capture PUBLIC rgbd_core
   PRIVATE rgbd_synth ${PCL_LIBRARIES} PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
 
+# rgbd_capture_node: the node's loop (CaptureLoop) on LcmNode, for the program and its tests.
+add_library(rgbd_capture_node src/capture_loop.cpp)
+target_link_libraries(rgbd_capture_node PUBLIC rgbd_capture rgbd_node PRIVATE spdlog::spdlog)
+
 add_executable(kinect-capture src/main.cpp)
-target_link_libraries(kinect-capture PRIVATE rgbd_capture rgbd_node)
+target_link_libraries(kinect-capture PRIVATE rgbd_capture_node)
 
 add_executable(rgbd-import tools/rgbd_import.cpp)
 target_link_libraries(rgbd-import PRIVATE rgbd_capture rgbd_node)

@@ -14,3 +14,7 @@ rgbd_add_test(NAME capture_openni2_test SOURCES openni2_test.cpp
 rgbd_add_test(NAME capture_tools_test SOURCES tools_test.cpp
   LIBS rgbd_capture rgbd_node LABELS integration TIMEOUT 180)
 add_dependencies(capture_tools_test kinect-capture rgbd-import rgbd-export)
+
+# Pacing on given times, and the node's CaptureLoop over memq:// on sources the test registers.
+rgbd_add_test(NAME capture_loop_test SOURCES pacer_test.cpp capture_loop_test.cpp
+  LIBS rgbd_capture_node LABELS unit TIMEOUT 60)

@@ -21,9 +21,10 @@ FreenectSource::FreenectSource(int index, const SourceOptions& options) : index_
   // Asking the sync wrapper for a frame of an absent device would print and retry;
   // count the devices first for a clear one-line reason.
   const int n = freenectDeviceCount();
-  if (n == 0) throw SourceError("freenect:" + std::to_string(index) + ": no Kinect v1 found (libfreenect sees no device)");
+  if (n == 0) throw SourceError("freenect:" + std::to_string(index) + ": no Kinect v1 found (libfreenect sees no device)", true);
   if (index < 0 || index >= n)
-    throw SourceError("freenect:" + std::to_string(index) + ": only " + std::to_string(n) + " Kinect v1 device(s) found");
+    throw SourceError("freenect:" + std::to_string(index) + ": only " + std::to_string(n) + " Kinect v1 device(s) found",
+                      true);
 }
 
 FreenectSource::~FreenectSource() { freenect_sync_stop(); }

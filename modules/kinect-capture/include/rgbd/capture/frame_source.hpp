@@ -19,6 +19,13 @@ namespace rgbd::capture {
 class SourceError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  SourceError(const std::string& what, bool live) : std::runtime_error(what), live_(live) {}
+  /// A live device that cannot be opened (absent, busy): worth retrying, as
+  /// FrameSource::live() says of an open source; a file that fails is not.
+  bool live() const { return live_; }
+
+ private:
+  bool live_ = false;
 };
 
 /// How to open a source. Every field has a default that works for the data at hand.

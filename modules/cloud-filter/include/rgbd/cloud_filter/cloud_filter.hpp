@@ -39,10 +39,11 @@ struct FilteredCloud {
   bool organized() const { return grid_step > 0; }
 };
 
+/// Defaults: those of config/cloud-filter.yaml (test/common/config_defaults_test.cpp holds them equal).
 struct CloudFilterParams {
   bool paper_mode = false;
   double min_depth = 0.3;        ///< metres; nearer points are dropped (Kinect minimum range ~0.4 m)
-  double max_depth = 5.0;        ///< metres; farther points are dropped (Kinect noise grows with z^2)
+  double max_depth = 8.0;        ///< metres; farther points are dropped (Kinect noise grows with z^2: depth_adaptive)
   // fast mode
   int grid_step = 2;             ///< frame pixels per cloud point; 1 = full resolution (8.6 MB message)
   int smooth_radius = 1;         ///< grid pixels of the depth smoothing window half-size; 0 = off
@@ -53,8 +54,8 @@ struct CloudFilterParams {
   /// and 20), so the windows stay about fixed in metres where Kinect noise
   /// (~z^2) would otherwise break far surfaces up. A grown smoothing window is
   /// sampled every radius/smooth_radius pixels (same cost). Off: fixed pixel windows.
-  bool depth_adaptive = false;
-  double reference_depth_m = 2.0;  ///< metres up to which the windows are unchanged
+  bool depth_adaptive = true;
+  double reference_depth_m = 1.5;  ///< metres up to which the windows are unchanged
   // paper mode
   double voxel_leaf = 0.01;      ///< metres, VoxelGrid leaf size; 0 = no voxel filter
   double mls_radius = 0.03;      ///< metres, MovingLeastSquares search radius

@@ -34,6 +34,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(LcmTypes)
+include(InstallDirs)
 
 # Where the shared real data lives (tests skip when it is absent).
 set(RGBD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real RGB-D data")
@@ -51,3 +52,6 @@ if(RGBD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
 endif()
+
+# install() rules and the .deb (cpack): after every module, so that it finds their programs.
+include(Install)

@@ -16,6 +16,7 @@ PACKAGES=(
   default-jdk-headless libjchart2d-java
   xvfb xauth iproute2 procps
   clang libclang-rt-14-dev
+  dpkg-dev lintian systemd
 )
 
 missing=()

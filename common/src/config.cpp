@@ -2,12 +2,19 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
 #ifndef RGBD_SOURCE_CONFIG_DIR
 #define RGBD_SOURCE_CONFIG_DIR "config"
+#endif
+#ifndef RGBD_BUILD_DIR
+#define RGBD_BUILD_DIR ""
+#endif
+#ifndef RGBD_INSTALLED_CONFIG_DIR
+#define RGBD_INSTALLED_CONFIG_DIR "/etc/rgbd"
 #endif
 
 namespace rgbd {
@@ -91,9 +98,25 @@ std::string YamlConfig::to_config(const CLI::App* app, bool default_also, bool, 
   return out;
 }
 
+std::string configDirForProgram(const std::filesystem::path& program) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path build = fs::weakly_canonical(RGBD_BUILD_DIR, ec);
+  const fs::path exe = fs::weakly_canonical(program, ec);
+  // A program under the build tree (the tests, build/bin) reads the source tree's config/.
+  if (!std::string(RGBD_BUILD_DIR).empty()) {
+    auto [b, e] = std::mismatch(build.begin(), build.end(), exe.begin(), exe.end());
+    if (b == build.end()) return RGBD_SOURCE_CONFIG_DIR;
+  }
+  return RGBD_INSTALLED_CONFIG_DIR;
+}
+
 std::string configDir() {
   if (const char* env = std::getenv("RGBD_CONFIG_DIR"); env && *env) return env;
-  return RGBD_SOURCE_CONFIG_DIR;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return RGBD_SOURCE_CONFIG_DIR;  // no /proc: keep the old behaviour
+  return configDirForProgram(exe);
 }
 
 void enableYamlConfig(CLI::App& app, const std::string& module) {

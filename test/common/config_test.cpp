@@ -90,3 +90,17 @@ TEST(Config, PrintConfigWritesYamlThatReadsBack) {
   EXPECT_EQ(parse(again, {"--config", file}), -1);
   EXPECT_DOUBLE_EQ(q.leaf, 0.05);
 }
+
+TEST(Config, BuildTreeProgramsReadTheSourceConfigInstalledOnesEtcRgbd) {
+  const std::string source_config = test::sourceDir() + "/config";
+  // A program of the build (build/bin, as every test is) reads the source tree's files...
+  EXPECT_EQ(std::filesystem::weakly_canonical(configDirForProgram(test::binDir() + "/hog-detector")),
+            std::filesystem::weakly_canonical(source_config));
+  // ...one anywhere else is an installed copy: the package's conffiles.
+  EXPECT_EQ(configDirForProgram("/usr/bin/hog-detector"), "/etc/rgbd");
+  EXPECT_EQ(configDirForProgram("/tmp/root/usr/local/bin/segmenter"), "/etc/rgbd");
+  // This test runs from build/bin, so with no RGBD_CONFIG_DIR it finds the source tree's files.
+  if (const char* env = std::getenv("RGBD_CONFIG_DIR"); env && *env) GTEST_SKIP() << "RGBD_CONFIG_DIR is set";
+  EXPECT_EQ(std::filesystem::weakly_canonical(configDir()), std::filesystem::weakly_canonical(source_config));
+  EXPECT_TRUE(std::filesystem::exists(configDir() + "/hog-detector.yaml"));
+}

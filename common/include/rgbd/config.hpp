@@ -3,6 +3,7 @@
 // file. The command line overrides the file; an unknown key in the file is an
 // error naming the key and the file.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 
 namespace rgbd {
@@ -16,8 +17,13 @@ class YamlConfig : public CLI::Config {
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override;
 };
 
-/// The folder of the project's default config files: $RGBD_CONFIG_DIR, else the source tree's config/.
+/// The folder of the project's default config files: $RGBD_CONFIG_DIR, else
+/// configDirForProgram() of the running program (/proc/self/exe).
 std::string configDir();
+
+/// The source tree's config/ for a program inside the build tree (build/bin: the
+/// tests, scripts/build.sh's programs), else the installed /etc/rgbd.
+std::string configDirForProgram(const std::filesystem::path& program);
 
 /// Adds `--config FILE` (default: configDir()/<module>.yaml when it exists) and
 /// `--print-config` to `app`, reading YAML through YamlConfig.

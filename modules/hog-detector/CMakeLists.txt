@@ -56,12 +56,19 @@ if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGB
   if(TARGET rgbd-composite AND EXISTS ${RGBD_SHARED_DATA_DIR}/backpacks/instances.csv)
     set(split ${CMAKE_SOURCE_DIR}/config/composite.yaml)
     set(composite_args --split train --config ${split} --data-dir ${RGBD_SHARED_DATA_DIR})
+    # Outside share/rgbd: the composites hold the shared data's photos, which are not installed.
+    set(composites ${CMAKE_BINARY_DIR}/training)
     set(real_steps
-      COMMAND ${CMAKE_COMMAND} -E rm -rf ${share}/composites-train-11 ${share}/composites-train-21
-      COMMAND rgbd-composite ${composite_args} --seed 11 --out ${share}/composites-train-11 > ${share}/composites.log
-      COMMAND rgbd-composite ${composite_args} --seed 21 --out ${share}/composites-train-21 >> ${share}/composites.log)
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${composites}/composites-train-11 ${composites}/composites-train-21
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${composites}
+      COMMAND rgbd-composite ${composite_args} --seed 11 --out ${composites}/composites-train-11 > ${composites}/composites.log
+      COMMAND rgbd-composite ${composite_args} --seed 21 --out ${composites}/composites-train-21 >> ${composites}/composites.log)
+    # The options were chosen on config/composite-validation.yaml (a split nested in the train
+    # side), not on the unseen split: a real frame weighs 3 generated ones in the threshold
+    # objective, a false positive costs 4 correct frames (docs/RESULTS.md, session 6).
     set(real_args --split-config ${split} --data-dir ${RGBD_SHARED_DATA_DIR}
-                  --real-templates ${share}/composites-train-11 --real-calib ${share}/composites-train-21)
+                  --real-templates ${composites}/composites-train-11 --real-calib ${composites}/composites-train-21
+                  --real-frame-weight 3 --fp-weight 4)
     set(real_depends rgbd-composite ${split})
     message(STATUS "hog-detector: the default model learns from the real data in ${RGBD_SHARED_DATA_DIR} (train split)")
   else()

@@ -2,6 +2,8 @@
 // scenes built here, the model file, and the trained default model on generated scenes.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -430,6 +432,45 @@ TEST(WhitenedHog, DefaultModelOnGeneratedScenes) {
   const auto at = r.output.find("| floor | 6 | ");
   ASSERT_NE(at, std::string::npos) << r.output;
   EXPECT_GE(std::stod(r.output.substr(at + 14, 4)), 0.8) << r.output;
+}
+
+// The default model on the unseen side of config/composite.yaml's split: real backpacks it never
+// saw, pasted into real frames it never saw (corridor, office floor, TUM office, 7 mOSD tables),
+// and those frames without a backpack. Measured (session 6): 0.367 found, no false positive in
+// the 10 frames without one. The bounds below are that level with a margin of 2 frames; issue
+// #15's target (0.9 found) is not reached yet.
+TEST(WhitenedHog, DefaultModelOnUnseenRealComposites) {
+  const std::string bin = rgbd::test::binDir();
+  const std::string data = rgbd::test::sharedDataDir();
+  if (!std::filesystem::exists(data + "/backpacks/instances.csv"))
+    GTEST_SKIP() << "no real backpacks in " << data << " (the shared real data is absent)";
+  if (!std::filesystem::exists(rgbd::defaultModelPath())) GTEST_SKIP() << "no default model " << rgbd::defaultModelPath();
+  if (!std::filesystem::exists(bin + "/rgbd-composite")) GTEST_SKIP() << "rgbd-composite not built";
+  const std::string model = rgbd::defaultModelPath();
+  std::ifstream in(model);
+  const auto j = nlohmann::json::parse(in);
+  if (!j["training"].contains("real_calib_dirs"))
+    GTEST_SKIP() << "the default model was trained without the real data (it was absent at build time)";
+  rgbd::test::TempDir dir;
+  const std::string src = rgbd::test::sourceDir();
+  const auto r = rgbd::test::runShell(bin + "/rgbd-composite --split unseen --seed 1 --config " + src +
+                                      "/config/composite.yaml --data-dir " + data + " --out " + dir.str() +
+                                      "/unseen >/dev/null && " + bin + "/rgbd-train-detector --filter-config " + src +
+                                      "/config/cloud-filter.yaml --segmenter-config " + src +
+                                      "/config/segmenter.yaml --evaluate " + model + " " + dir.str() + "/unseen/* 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto all = r.output.find("| all | 60 | ");
+  ASSERT_NE(all, std::string::npos) << r.output;
+  std::stringstream row(r.output.substr(all + 2));
+  std::string name, labelled, found, bagless, fp_rate;
+  std::getline(row, name, '|');
+  std::getline(row, labelled, '|');
+  std::getline(row, found, '|');
+  std::getline(row, bagless, '|');
+  std::getline(row, fp_rate, '|');
+  EXPECT_EQ(std::stoi(bagless), 10) << r.output;
+  EXPECT_GE(std::stod(found), 0.33) << r.output;
+  EXPECT_LE(std::stod(fp_rate), 0.1) << r.output;
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 # FrameSegmenter, the whole offline pipeline (filter + segment) for one frame.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation features filters)
 
-add_library(rgbd_segmenter src/segmenter.cpp src/frame_segmenter.cpp)
+add_library(rgbd_segmenter src/segmenter.cpp src/frame_segmenter.cpp src/segment_common.cpp src/plane_removal.cpp
+  src/grid_connect.cpp src/convex_merge.cpp src/paper_segmenter.cpp)
 target_include_directories(rgbd_segmenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_segmenter PUBLIC rgbd_cloud_filter rgbd_core ${PCL_LIBRARIES})
 target_sources(rgbd_segmenter PRIVATE src/frame_io.cpp src/segmentation_eval.cpp)
@@ -16,7 +17,7 @@ add_executable(rgbd-segment tools/rgbd_segment.cpp)
 target_link_libraries(rgbd-segment PRIVATE rgbd_segmenter rgbd_core PkgConfig::LCM)
 
 add_executable(rgbd-segment-eval tools/rgbd_segment_eval.cpp)
-target_link_libraries(rgbd-segment-eval PRIVATE rgbd_segmenter rgbd_segment_comparators)
+target_link_libraries(rgbd-segment-eval PRIVATE rgbd_segmenter rgbd_segment_comparators nlohmann_json::nlohmann_json)
 
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <vector>
 #include <opencv2/core.hpp>
 
 #include "rgbd/frame_codec.hpp"
@@ -21,10 +22,10 @@ struct SyntheticScene {
   std::vector<Box> boxes;
 };
 
-inline SyntheticScene makeTwoBoxScene(int width = 640, int height = 480) {
+/// The table and `boxes` (axis-aligned, metres, optical frame: y down).
+inline SyntheticScene makeBoxScene(const std::vector<Box>& boxes, int width = 640, int height = 480) {
   SyntheticScene s;
-  s.boxes = {{{-0.30f, 0.20f, 1.00f}, {-0.08f, 0.40f, 1.20f}, {200, 30, 30}},
-             {{0.08f, 0.25f, 1.10f}, {0.30f, 0.40f, 1.35f}, {30, 60, 200}}};
+  s.boxes = boxes;
   const float plane_y = 0.40f;  // table: y = 0.4 m (optical frame, y down)
   RgbdFrame& f = s.frame;
   f.camera.width = width;
@@ -79,6 +80,12 @@ inline SyntheticScene makeTwoBoxScene(int width = 640, int height = 480) {
     }
   }
   return s;
+}
+
+inline SyntheticScene makeTwoBoxScene(int width = 640, int height = 480) {
+  return makeBoxScene({{{-0.30f, 0.20f, 1.00f}, {-0.08f, 0.40f, 1.20f}, {200, 30, 30}},
+                       {{0.08f, 0.25f, 1.10f}, {0.30f, 0.40f, 1.35f}, {30, 60, 200}}},
+                      width, height);
 }
 
 }  // namespace rgbd::synthetic

@@ -7,7 +7,10 @@
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <set>
 
 namespace rgbd {
@@ -96,18 +99,12 @@ cv::Mat pclOrganizedSegmentation(const RgbdFrame& frame) {
 
 cv::Mat pclLccpSegmentation(const RgbdFrame& frame) {
   cv::Mat out = cv::Mat::zeros(frame.depth.rows, frame.depth.cols, CV_16UC1);
-  const auto organized = organizedCloud(frame);
-  pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
-  std::vector<int> pixel;
-  for (size_t i = 0; i < organized->size(); ++i) {
-    if (!std::isfinite(organized->points[i].z)) continue;
-    cloud->push_back(organized->points[i]);
-    pixel.push_back(static_cast<int>(i));
-  }
-  if (cloud->size() < 10) return out;
+  // The organized cloud with its NaNs, so the labelled cloud comes back per pixel.
+  const auto cloud = organizedCloud(frame);
+  if (cv::countNonZero(frame.depth) < 10) return out;
   const float voxel = 0.0075f, seed = 0.03f;
   pcl::SupervoxelClustering<PointT> super(voxel, seed);
-  super.setUseSingleCameraTransform(false);
+  super.setUseSingleCameraTransform(true);  // voxels grow with depth, as the Kinect's noise does
   super.setInputCloud(cloud);
   super.setColorImportance(0.0f);
   super.setSpatialImportance(1.0f);
@@ -119,24 +116,25 @@ cv::Mat pclLccpSegmentation(const RgbdFrame& frame) {
   super.getSupervoxelAdjacency(adjacency);
   pcl::LCCPSegmentation<PointT> lccp;
   lccp.setConcavityToleranceThreshold(10.0f);
-  lccp.setSanityCheck(false);
+  lccp.setSanityCheck(true);
   lccp.setSmoothnessCheck(true, voxel, seed, 0.1f);
   lccp.setKFactor(0);
   lccp.setInputSupervoxels(supervoxels, adjacency);
-  lccp.setMinSegmentSize(0);
+  lccp.setMinSegmentSize(3);
   lccp.segment();
   pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud();
   lccp.relabelCloud(*labeled);
   std::map<std::uint32_t, uint16_t> ids;
-  for (size_t i = 0; i < labeled->size() && i < pixel.size(); ++i) {
+  const size_t n = std::min(labeled->size(), static_cast<size_t>(out.total()));
+  for (size_t i = 0; i < n; ++i) {
     const std::uint32_t l = labeled->points[i].label;
-    if (!l) continue;
+    if (!l || !std::isfinite(cloud->points[i].z)) continue;
     auto it = ids.find(l);
     if (it == ids.end()) {
       if (ids.size() >= 65535) continue;
       it = ids.emplace(l, static_cast<uint16_t>(ids.size() + 1)).first;
     }
-    out.at<uint16_t>(pixel[i] / frame.depth.cols, pixel[i] % frame.depth.cols) = it->second;
+    out.at<uint16_t>(static_cast<int>(i) / frame.depth.cols, static_cast<int>(i) % frame.depth.cols) = it->second;
   }
   return out;
 }

@@ -15,6 +15,7 @@ SegmentationScore& SegmentationScore::operator+=(const SegmentationScore& o) {
   recalled += o.recalled;
   over_segmented += o.over_segmented;
   under_segmented += o.under_segmented;
+  missed.insert(missed.end(), o.missed.begin(), o.missed.end());
   return *this;
 }
 
@@ -51,7 +52,10 @@ SegmentationScore scoreSegmentation(const cv::Mat& predicted, const cv::Mat& gt,
     s.gt_pixels += size;
     s.weighted_iou_sum += size * b;
     s.iou_sum += b;
-    if (b >= 0.5) ++s.recalled;
+    if (b >= 0.5)
+      ++s.recalled;
+    else
+      s.missed.push_back(g);
     if (pieces[g] >= 2) ++s.over_segmented;
   }
   for (const auto& [p, k] : covered_by)

@@ -16,9 +16,12 @@ namespace rgbd {
 /// backwards in PCL 1.13, so it is given the labels to keep (FACTS.md).
 cv::Mat pclOrganizedSegmentation(const RgbdFrame& frame);
 
-/// PCL's LCCP example defaults: SupervoxelClustering (voxel 0.0075 m, seed
-/// 0.03 m, colour 0, spatial 1, normal 4), LCCPSegmentation (concavity
-/// tolerance 10 degrees, smoothness check 0.1), labels mapped back to pixels.
+/// PCL's LCCP in its strongest set-up on mOSD (FACTS.md, issue #16): the
+/// organized cloud with its NaNs (labels per pixel); SupervoxelClustering
+/// (voxel 0.0075 m, seed 0.03 m, single-camera transform, importance colour 0,
+/// spatial 1, normal 4); LCCPSegmentation (concavity tolerance 10 degrees,
+/// sanity check on, smoothness check (voxel, seed, 0.1), k-factor 0, minimum
+/// segment size 3 supervoxels).
 cv::Mat pclLccpSegmentation(const RgbdFrame& frame);
 
 }  // namespace rgbd

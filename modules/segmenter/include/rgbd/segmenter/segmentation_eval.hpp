@@ -2,6 +2,7 @@
 // Scoring a label image against ground-truth segments (mOSD: labels >= 20 are
 // object parts; 0 invalid; 1-9 the table, which is not scored).
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace rgbd {
 
@@ -14,6 +15,7 @@ struct SegmentationScore {
   int recalled = 0;               ///< GT segments with best IoU >= 0.5
   int over_segmented = 0;         ///< GT segments with >= 2 predicted segments each covering >= 20% of it
   int under_segmented = 0;        ///< predicted segments covering >= 50% of each of >= 2 GT segments
+  std::vector<int> missed;         ///< labels of the GT segments with best IoU < 0.5 (one frame's; += appends)
   double weightedOverlap() const { return gt_pixels > 0 ? weighted_iou_sum / gt_pixels : 0; }
   double recall() const { return gt_segments ? double(recalled) / gt_segments : 0; }
   double meanIou() const { return gt_segments ? iou_sum / gt_segments : 0; }

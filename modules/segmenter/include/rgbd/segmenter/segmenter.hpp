@@ -46,6 +46,12 @@ struct SegmenterParams {
   double merge_max_concave = 0.3;      ///< largest fraction of concave continuous edges (concave = separate objects)
   double merge_distance_factor = 1.0;  ///< boundary edges this many distance thresholds apart count as continuous
   double concavity_tolerance = 0.05;   ///< (n_p - n_q).(p - q)/|p - q| below -this is a concave edge
+  // fast mode: convexity (LCCP's local convexity on the grid; replaces merge when on)
+  bool convexity = false;
+  int convex_patch = 6;                ///< grid points: side of the square tiles that cut components into patches
+  double convex_tolerance = 10.0;      ///< degrees: a concave connection of patches with closer normals is kept
+  bool convex_sanity = true;           ///< LCCP's sanity check: no convex join along the crease line
+  int convex_min_edges = 2;            ///< continuous grid edges two patches share before they are compared
   // paper mode
   double splat_size = 0.01;            ///< metres: footprint of one cloud point in the label image (the voxel leaf)
 

@@ -1,0 +1,102 @@
+// Fast mode, pass 1: large planes (floor, walls, table tops) removed by RANSAC.
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "segmenter_internal.hpp"
+
+namespace rgbd::detail {
+namespace {
+
+/// ~2000 evenly spread usable points with normals: enough to find a plane of
+/// plane_min_area, and cheap (the full grid is only swept once per plane).
+std::vector<int> sparseSample(const Cloud& cloud, const std::vector<uint8_t>& usable) {
+  std::vector<int> sample;
+  for (size_t i = 0; i < usable.size(); ++i)
+    if (usable[i] && std::isfinite(cloud.points[i].normal_x)) sample.push_back(static_cast<int>(i));
+  if (sample.size() > 2000) {
+    const size_t stride = sample.size() / 2000;
+    size_t m = 0;
+    for (size_t j = 0; j < sample.size(); j += stride) sample[m++] = sample[j];
+    sample.resize(m);
+  }
+  return sample;
+}
+
+Plane towardCamera(const Eigen::Vector3f& normal, const Eigen::Vector3f& on_plane) {
+  Plane pl;
+  pl.normal = normal;
+  pl.d = -normal.dot(on_plane);
+  if (pl.d < 0) {
+    pl.normal = -pl.normal;
+    pl.d = -pl.d;
+  }
+  return pl;
+}
+
+}  // namespace
+
+std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& params, std::vector<uint8_t>& usable) {
+  std::vector<Plane> planes;
+  if (!params.remove_planes) return planes;
+  const Cloud& cloud = *fc.cloud;
+  const int n = static_cast<int>(usable.size());
+  std::mt19937 rng(12345);  // fixed: the same frame always gives the same segments
+  const float cos_angle = static_cast<float>(std::cos(params.plane_angle * M_PI / 180.0));
+  const float pd = static_cast<float>(params.plane_distance);
+  const double pixel_area = double(fc.grid_step) * fc.grid_step / (fc.camera.fx * fc.camera.fy);
+  auto inlier = [&](const Plane& pl, const CloudPoint& p) {
+    const float z2 = std::max(1.0f, p.z * p.z);
+    if (std::fabs(pl.signedDistance(p.getVector3fMap())) > pd * z2) return false;
+    return !(std::fabs(normalOf(p).dot(pl.normal)) < cos_angle);
+  };
+  for (int k = 0; k < params.max_planes; ++k) {
+    const std::vector<int> sample = sparseSample(cloud, usable);
+    if (sample.size() < 30) break;
+    Plane best;
+    std::uniform_int_distribution<size_t> pick(0, sample.size() - 1);
+    for (int it = 0; it < params.plane_iterations; ++it) {
+      const Eigen::Vector3f a = cloud.points[sample[pick(rng)]].getVector3fMap();
+      const Eigen::Vector3f b = cloud.points[sample[pick(rng)]].getVector3fMap();
+      const Eigen::Vector3f c = cloud.points[sample[pick(rng)]].getVector3fMap();
+      const Eigen::Vector3f nrm = (b - a).cross(c - a);
+      if (!(nrm.norm() > 1e-9f)) continue;
+      Plane pl = towardCamera(nrm.normalized(), a);
+      for (int i : sample) pl.inliers += inlier(pl, cloud.points[i]) ? 1 : 0;
+      if (pl.inliers > best.inliers) best = pl;
+    }
+    if (best.inliers < 3) break;
+    // Least-squares refinement on the sample's inliers.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d s2 = Eigen::Matrix3d::Zero();
+    int m = 0;
+    for (int i : sample) {
+      if (!inlier(best, cloud.points[i])) continue;
+      const Eigen::Vector3d x = cloud.points[i].getVector3fMap().cast<double>();
+      mean += x;
+      s2 += x * x.transpose();
+      ++m;
+    }
+    mean /= m;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(s2 / m - mean * mean.transpose());
+    Plane refined = towardCamera(eig.eigenvectors().col(0).cast<float>(), mean.cast<float>());
+    // Mark the inliers on the whole grid and measure the plane's area.
+    std::vector<int> members;
+    double area = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!usable[i]) continue;
+      const CloudPoint& p = cloud.points[i];
+      if (!inlier(refined, p)) continue;
+      members.push_back(i);
+      const float cosv = std::fabs(refined.normal.dot(p.getVector3fMap().normalized()));
+      area += pixel_area * p.z * p.z / std::max(0.2f, cosv);
+    }
+    if (area < params.plane_min_area) break;  // the largest plane left is an object face
+    refined.inliers = static_cast<int>(members.size());
+    refined.area = static_cast<float>(area);
+    for (int i : members) usable[i] = 0;
+    planes.push_back(refined);
+  }
+  return planes;
+}
+
+}  // namespace rgbd::detail

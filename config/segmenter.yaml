@@ -21,5 +21,14 @@ merge_min_continuity: 0.5   # fraction of the shared boundary that is continuous
 merge_max_concave: 0.3      # largest fraction of concave edges (a concave crease separates objects)
 merge_distance_factor: 1.0  # boundary edges this many distance thresholds apart count as continuous
 concavity_tolerance: 0.05   # (n_p-n_q).(p-q)/|p-q| below minus this is concave
+# fast mode: convexity (LCCP's local convexity on the grid, replaces merge when on): components cut
+# into patches of convex_patch x convex_patch grid points; where patches of two components touch,
+# centres and mean normals vote: convex or smooth joins, concave (normals > convex_tolerance apart) cuts
+convexity: false
+convex_patch: 6             # grid points
+convex_tolerance: 10        # degrees (times z / normal_reference_depth beyond it, as the normals' tolerance)
+convex_sanity: true         # LCCP's sanity check: no convex join along the crease line
+convex_min_edges: 1         # continuous grid edges of joining connections two components need
+convex_fragment: 30         # cloud points: after joining, smaller components join their most-connected neighbour
 # paper mode
 splat_size: 0.01            # metres covered by one cloud point in the label image (the voxel leaf)

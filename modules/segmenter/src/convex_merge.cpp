@@ -1,8 +1,10 @@
 // Fast mode, convexity pass: LCCP's local convexity (Stein et al., CVPR 2014)
-// on the organized grid. Each component of the grid pass is cut into patches
-// by a square tiling; adjacent patches are joined when the connection is
-// convex or smooth, cut where it is concave, and objects are the connected
-// components of the joined patches (a union-find over patches).
+// on the organized grid. Each component of the grid pass (smooth, one colour)
+// is cut into patches by a square tiling; where patches of two components
+// touch, their centres and mean normals say whether the connection is convex
+// or smooth (join) or concave (cut). The components are joined (union-find)
+// when the joining connections hold enough of their shared edges. A component
+// itself is never split: a bowl's inside is concave yet one smooth surface.
 #include <unordered_map>
 
 #include "segmenter_internal.hpp"
@@ -54,6 +56,42 @@ std::vector<int> cutPatches(const Cloud& cloud, const std::vector<uint8_t>& usab
   return patch;
 }
 
+uint64_t pairKey(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
+}
+
+/// After the objects are formed: components under `fragment` points (the strip
+/// of blended normals along a crease, a face's last rows at the table) join the
+/// larger neighbour they share most continuous edges with; decided on the sizes
+/// before any joins, so a fragment never bridges two objects.
+void absorbFragments(const Cloud& cloud, const std::vector<uint8_t>& usable, int fragment, const GridTolerances& tol,
+                     DisjointSets& sets) {
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  std::unordered_map<uint64_t, int> shared;  // (fragment root, neighbour root) -> edges
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const int i = r * w + c;
+      if (!usable[i]) continue;
+      for (int j : {c + 1 < w ? i + 1 : -1, r + 1 < h ? i + w : -1}) {
+        if (j < 0 || !usable[j]) continue;
+        const int ri = sets.find(i), rj = sets.find(j);
+        if (ri == rj || !tol.continuous(cloud.points[i], cloud.points[j])) continue;
+        const int si = sets.setSize(ri), sj = sets.setSize(rj);
+        if (si < fragment && sj > si) ++shared[(uint64_t(uint32_t(ri)) << 32) | uint32_t(rj)];
+        if (sj < fragment && si > sj) ++shared[(uint64_t(uint32_t(rj)) << 32) | uint32_t(ri)];
+      }
+    }
+  }
+  std::unordered_map<int, std::pair<int, int>> best;  // fragment -> (edges, neighbour)
+  for (const auto& [key, n] : shared) {
+    auto& b = best[static_cast<int>(key >> 32)];
+    const int other = static_cast<int>(key & 0xFFFFFFFFu);
+    if (n > b.first || (n == b.first && other < b.second)) b = {n, other};
+  }
+  for (const auto& [frag, b] : best) sets.unite(frag, b.second);
+}
+
 }  // namespace
 
 bool convexConnection(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb,
@@ -81,48 +119,45 @@ void mergeConvex(const Cloud& cloud, const std::vector<uint8_t>& usable, const S
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   std::vector<Patch> patches;
   const std::vector<int> patch = cutPatches(cloud, usable, params.convex_patch, sets, patches);
-  // Grid edges between patches that are continuous in space.
+  // Grid edges, continuous in space, between patches of different components.
   std::unordered_map<uint64_t, int> edges;
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const int i = r * w + c;
       if (patch[i] < 0) continue;
       for (int j : {c + 1 < w ? i + 1 : -1, r + 1 < h ? i + w : -1}) {
-        if (j < 0 || patch[j] < 0 || patch[j] == patch[i]) continue;
+        if (j < 0 || patch[j] < 0 || patch[j] == patch[i] || sets.find(i) == sets.find(j)) continue;
         if (!tol.continuous(cloud.points[i], cloud.points[j])) continue;
-        const int a = std::min(patch[i], patch[j]), b = std::max(patch[i], patch[j]);
-        ++edges[(uint64_t(uint32_t(a)) << 32) | uint32_t(b)];
+        ++edges[pairKey(patch[i], patch[j])];
       }
     }
   }
+  // Each patch connection votes, by its edges, for joining or cutting its two components.
+  struct Votes {
+    int join = 0, cut = 0;
+  };
+  std::unordered_map<uint64_t, Votes> votes;
   const double angle0 = params.convex_tolerance * M_PI / 180.0;
   const float zref = static_cast<float>(params.normal_reference_depth);
-  DisjointSets objects(patches.size());
   for (const auto& [key, count] : edges) {
-    if (count < params.convex_min_edges) continue;
     const Patch& a = patches[key >> 32];
     const Patch& b = patches[key & 0xFFFFFFFFu];
-    const bool known = a.nn > 0 && b.nn > 0 && a.normal_sum.norm() > 0 && b.normal_sum.norm() > 0;
-    bool join = !known;  // unknown normals: continuity decides
-    if (known) {
-      const Eigen::Vector3f ca = a.centre(), cb = b.centre();
-      const float z = 0.5f * (ca.z() + cb.z());
-      // Depth-adaptive like the grid pass: Kinect normals get noisier with z.
-      const double angle = std::min(angle0 * ((zref > 0 && z > zref) ? z / zref : 1.0), M_PI / 3);
-      join = convexConnection(ca, a.normal_sum.normalized(), cb, b.normal_sum.normalized(),
-                              static_cast<float>(std::cos(angle)), tol.distanceAt(z), params.convex_sanity);
-    }
-    if (join) objects.unite(static_cast<int>(key >> 32), static_cast<int>(key & 0xFFFFFFFFu));
+    if (!(a.nn > 0 && b.nn > 0 && a.normal_sum.norm() > 0 && b.normal_sum.norm() > 0)) continue;
+    const Eigen::Vector3f ca = a.centre(), cb = b.centre();
+    const float z = 0.5f * (ca.z() + cb.z());
+    // Depth-adaptive like the grid pass: Kinect normals get noisier with z.
+    const double angle = std::min(angle0 * ((zref > 0 && z > zref) ? z / zref : 1.0), M_PI / 3);
+    const bool join = convexConnection(ca, a.normal_sum.normalized(), cb, b.normal_sum.normalized(),
+                                       static_cast<float>(std::cos(angle)), tol.distanceAt(z), params.convex_sanity);
+    Votes& v = votes[pairKey(sets.find(a.rep), sets.find(b.rep))];
+    (join ? v.join : v.cut) += count;
   }
-  // Objects replace the components: a point joins its patch's object.
-  sets.reset(usable.size());
-  std::vector<int> object_rep(patches.size(), -1);
-  for (size_t k = 0; k < patches.size(); ++k) {
-    const int root = objects.find(static_cast<int>(k));
-    if (object_rep[root] < 0) object_rep[root] = patches[k].rep;
-  }
-  for (size_t i = 0; i < usable.size(); ++i)
-    if (patch[i] >= 0) sets.unite(static_cast<int>(i), object_rep[objects.find(patch[i])]);
+  std::vector<std::pair<int, int>> to_merge;
+  for (const auto& [key, v] : votes)
+    if (v.join >= params.convex_min_edges && v.cut <= params.merge_max_concave * (v.join + v.cut))
+      to_merge.emplace_back(static_cast<int>(key >> 32), static_cast<int>(key & 0xFFFFFFFFu));
+  for (auto [a, b] : to_merge) sets.unite(a, b);
+  if (params.convex_fragment > 1) absorbFragments(cloud, usable, params.convex_fragment, tol, sets);
 }
 
 }  // namespace rgbd::detail

@@ -34,6 +34,7 @@ std::string SegmenterParams::problem() const {
   if (!(concavity_tolerance >= 0 && concavity_tolerance <= 2)) return "concavity_tolerance must be in [0, 2]";
   if (convex_patch < 2 || convex_patch > 64) return "convex_patch must be in 2..64 grid points, got " + std::to_string(convex_patch);
   if (!(convex_tolerance >= 0 && convex_tolerance <= 60)) return "convex_tolerance must be in [0, 60] degrees";
+  if (convex_fragment < 0) return "convex_fragment must be >= 0 (0 = off), got " + std::to_string(convex_fragment);
   if (convex_min_edges < 1) return "convex_min_edges must be >= 1, got " + std::to_string(convex_min_edges);
   if (!pos(splat_size) || splat_size > 1) return "splat_size must be in (0, 1] metres, got " + std::to_string(splat_size);
   return "";
@@ -92,7 +93,10 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("convex-sanity"), p.convex_sanity,
                  "fast: LCCP's sanity check (a convex connection along the crease line is cut)")->capture_default_str();
   app.add_option(name("convex-min-edges"), p.convex_min_edges,
-                 "fast: continuous grid edges two patches must share to be tested")->capture_default_str();
+                 "fast: continuous grid edges of joining patch connections two components need")->capture_default_str();
+  app.add_option(name("convex-fragment"), p.convex_fragment,
+                 "fast: cloud points; smaller components first join their most-connected neighbour (0 = off)")
+      ->capture_default_str();
   app.add_option(name("splat-size"), p.splat_size, "paper: metres covered by one point in the label image")
       ->capture_default_str();
 }

@@ -28,7 +28,7 @@ TEST(Mosd, FastModeReachesTheStatedOverlap) {
   }
   EXPECT_EQ(frames, 16);
   EXPECT_EQ(total.gt_segments, 99);
-  // Measured 0.889 / 0.949; PCL organized 0.581 / 0.485, PCL LCCP 0.635 / 0.646.
+  // Measured 0.887 / 0.949 (merge), 0.935 / 0.949 (convexity); PCL organized 0.581 / 0.485, PCL LCCP 0.948 / 0.980.
   EXPECT_GE(total.weightedOverlap(), 0.85);
   EXPECT_GE(total.recall(), 0.90);
 }

@@ -23,14 +23,7 @@ Segmentation Segmenter::computeUnorganized(const FilteredCloud& fc) {
   pts->width = static_cast<uint32_t>(pts->size());
   pts->height = 1;
   pts->is_dense = true;
-  Segmentation out;
-  out.utime = fc.utime;
-  out.seq = fc.seq;
-  out.frame_width = fc.frame_width;
-  out.frame_height = fc.frame_height;
-  out.paper_mode = true;
-  out.label_step = 1;
-  out.labels = cv::Mat::zeros(fc.frame_height, fc.frame_width, CV_16UC1);
+  Segmentation out = detail::emptySegmentation(fc, true, 1, fc.frame_height, fc.frame_width);
   const int n = static_cast<int>(pts->size());
   if (n == 0) return out;
 

@@ -94,6 +94,18 @@ bool GridTolerances::continuous(const CloudPoint& p, const CloudPoint& q) const 
   return std::fabs(normalOf(p).dot(d)) < 0.5f * t && std::fabs(normalOf(q).dot(d)) < 0.5f * t;  // NaN fails
 }
 
+Segmentation emptySegmentation(const FilteredCloud& fc, bool paper_mode, int label_step, int rows, int cols) {
+  Segmentation out;
+  out.utime = fc.utime;
+  out.seq = fc.seq;
+  out.frame_width = fc.frame_width;
+  out.frame_height = fc.frame_height;
+  out.paper_mode = paper_mode;
+  out.label_step = label_step;
+  out.labels = cv::Mat::zeros(rows, cols, CV_16UC1);
+  return out;
+}
+
 Segmentation gridSegments(const FilteredCloud& fc, const std::vector<uint8_t>& usable, const std::vector<cv::Vec3f>& lab,
                           const SegmenterParams& params, const std::vector<Plane>& planes, DisjointSets& sets) {
   const Cloud& cloud = *fc.cloud;
@@ -113,14 +125,7 @@ Segmentation gridSegments(const FilteredCloud& fc, const std::vector<uint8_t>& u
   std::vector<std::pair<int, int>> sizes;
   for (const auto& [root, a] : comps) sizes.emplace_back(a.n, root);
   const auto order = bySize(sizes);
-  Segmentation out;
-  out.utime = fc.utime;
-  out.seq = fc.seq;
-  out.frame_width = fc.frame_width;
-  out.frame_height = fc.frame_height;
-  out.paper_mode = false;
-  out.label_step = step;
-  out.labels = cv::Mat::zeros(h, w, CV_16UC1);
+  Segmentation out = emptySegmentation(fc, false, step, h, w);
   const int max_id = std::min<int>(static_cast<int>(order.size()), 65535);
   for (int k = 0; k < max_id; ++k) {
     const Accumulator& a = comps[order[k].second];

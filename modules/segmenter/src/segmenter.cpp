@@ -95,7 +95,7 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("convex-min-edges"), p.convex_min_edges,
                  "fast: continuous grid edges of joining patch connections two components need")->capture_default_str();
   app.add_option(name("convex-fragment"), p.convex_fragment,
-                 "fast: cloud points; smaller components first join their most-connected neighbour (0 = off)")
+                 "fast: cloud points; after joining, smaller components join their most-connected neighbour (0 = off)")
       ->capture_default_str();
   app.add_option(name("splat-size"), p.splat_size, "paper: metres covered by one point in the label image")
       ->capture_default_str();
@@ -119,16 +119,9 @@ Segmenter::Segmenter(const SegmenterParams& params) : params_(params) {
 Segmentation Segmenter::compute(const FilteredCloud& cloud) {
   planes_.clear();
   if (!cloud.cloud || cloud.cloud->empty()) {
-    Segmentation out;
-    out.utime = cloud.utime;
-    out.seq = cloud.seq;
-    out.frame_width = cloud.frame_width;
-    out.frame_height = cloud.frame_height;
-    out.paper_mode = params_.paper_mode;
     const int step = cloud.organized() ? cloud.grid_step : 1;
-    out.label_step = step;
-    out.labels = cv::Mat::zeros((cloud.frame_height + step - 1) / step, (cloud.frame_width + step - 1) / step, CV_16UC1);
-    return out;
+    return detail::emptySegmentation(cloud, params_.paper_mode, step, (cloud.frame_height + step - 1) / step,
+                                     (cloud.frame_width + step - 1) / step);
   }
   if (!params_.paper_mode && cloud.organized()) return computeOrganized(cloud);
   return computeUnorganized(cloud);

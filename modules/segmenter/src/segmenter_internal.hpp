@@ -66,6 +66,8 @@ class GridTolerances {
   std::vector<float> dot_by_z_;  // 5 cm steps: keeps acos/cos out of the loops
 };
 
+/// A segmentation of `fc` with no segments yet: its stamps, and an all-zero rows x cols label image.
+Segmentation emptySegmentation(const FilteredCloud& fc, bool paper_mode, int label_step, int rows, int cols);
 /// Marks large planes' inliers unusable (RANSAC on a sparse sample, least-squares refit); returns them, largest first.
 std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& params, std::vector<uint8_t>& usable);
 /// Union-find over 4-neighbours passing the report's three criteria.

@@ -52,7 +52,7 @@ struct SegmenterParams {
   double convex_tolerance = 10.0;      ///< degrees: a concave connection of patches with closer normals is kept
   bool convex_sanity = true;           ///< LCCP's sanity check: no convex join along the crease line
   int convex_min_edges = 1;            ///< continuous grid edges of joining connections two components need
-  int convex_fragment = 30;            ///< cloud points: smaller components first join their most-connected neighbour
+  int convex_fragment = 30;            ///< cloud points: after joining, smaller components join their most-connected neighbour (0 = off)
   // paper mode
   double splat_size = 0.01;            ///< metres: footprint of one cloud point in the label image (the voxel leaf)
 

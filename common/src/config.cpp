@@ -119,6 +119,16 @@ std::string configDir() {
   return configDirForProgram(exe);
 }
 
+std::string dataFilePath(const std::string& build_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(build_path, ec)) return build_path;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return build_path;
+  const fs::path installed = exe.parent_path().parent_path() / "share" / "rgbd" / fs::path(build_path).filename();
+  return fs::exists(installed, ec) ? installed.string() : build_path;
+}
+
 void enableYamlConfig(CLI::App& app, const std::string& module) {
   const std::string default_file = configDir() + "/" + module + ".yaml";
   app.config_formatter(std::make_shared<YamlConfig>());

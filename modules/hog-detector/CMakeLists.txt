@@ -65,10 +65,11 @@ if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGB
       COMMAND rgbd-composite ${composite_args} --seed 21 --out ${composites}/composites-train-21 >> ${composites}/composites.log)
     # The options were chosen on config/composite-validation.yaml (a split nested in the train
     # side), not on the unseen split: a real frame weighs 3 generated ones in the threshold
-    # objective, a false positive costs 4 correct frames (docs/RESULTS.md, session 6).
+    # objective, a false positive costs 2 correct frames (docs/RESULTS.md, session 6: the most
+    # validation frames found with no false positive there; generated empty rooms pay for it).
     set(real_args --split-config ${split} --data-dir ${RGBD_SHARED_DATA_DIR}
                   --real-templates ${composites}/composites-train-11 --real-calib ${composites}/composites-train-21
-                  --real-frame-weight 3 --fp-weight 4)
+                  --real-frame-weight 3 --fp-weight 2)
     set(real_depends rgbd-composite ${split})
     message(STATUS "hog-detector: the default model learns from the real data in ${RGBD_SHARED_DATA_DIR} (train split)")
   else()

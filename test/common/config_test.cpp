@@ -104,3 +104,14 @@ TEST(Config, BuildTreeProgramsReadTheSourceConfigInstalledOnesEtcRgbd) {
   EXPECT_EQ(std::filesystem::weakly_canonical(configDir()), std::filesystem::weakly_canonical(source_config));
   EXPECT_TRUE(std::filesystem::exists(configDir() + "/hog-detector.yaml"));
 }
+
+// A data file the build made is found where the build wrote it; an installed program looks under
+// its own ../share/rgbd; a file neither has is named as the build path (the error names it).
+TEST(Config, DataFilePathPrefersTheBuildFileThenTheProgramsShare) {
+  rgbd::test::TempDir dir;
+  const std::string made = dir.str() + "/whitened_hog_model.json";
+  std::ofstream(made) << "{}";
+  EXPECT_EQ(rgbd::dataFilePath(made), made);
+  const std::string missing = dir.str() + "/no-such-data-file-7f3a.json";
+  EXPECT_EQ(rgbd::dataFilePath(missing), missing);
+}

@@ -64,6 +64,28 @@ TEST(Training, ThresholdWithinAFalsePositiveRate) {
   EXPECT_EQ(none.fp_bagless, 0);
 }
 
+// generated_fp_cap: only the real frames count, among thresholds that keep the generated bag-less
+// frames within the cap. Real bags at 5 and 3, a real bag-less frame at 2, a generated bag-less
+// frame at 4: with cap 0 the threshold stays above 4 (one bag found); with cap 1 the generated
+// false positive is allowed and the threshold goes down to 2.5 (both bags, no real false positive).
+TEST(Training, GeneratedFalsePositiveCap) {
+  const std::vector<t::SegmentSample> samples = {sample(0, 5, true), sample(1, 2, false), sample(2, 4, false),
+                                                 sample(3, 3, true)};
+  const std::vector<t::FrameInfo> frames = {{true, true}, {false, true}, {false, false}, {true, true}};
+  rgbd::whitened::Combiner c;
+  c.weights = {1, 0, 0};
+  t::ThresholdObjective o;
+  o.generated_fp_cap = 0;
+  const t::ThresholdChoice strict = t::chooseThreshold(c, samples, frames, o);
+  EXPECT_EQ(strict.correct, 1);
+  EXPECT_EQ(strict.fp_bagless, 0);
+  o.generated_fp_cap = 1;
+  const t::ThresholdChoice loose = t::chooseThreshold(c, samples, frames, o);
+  EXPECT_EQ(loose.correct, 2);     // the real bag at 3 too
+  EXPECT_EQ(loose.fp_bagless, 1);  // the generated frame at 4, allowed by the cap
+  EXPECT_NEAR(rgbd::whitened::logitOf(loose.threshold), 2.5, 1e-9);
+}
+
 TEST(Training, LogisticSeparatesOneFeature) {
   Eigen::MatrixXd x(6, 1);
   Eigen::VectorXd y(6);

@@ -25,6 +25,11 @@ std::string configDir();
 /// tests, scripts/build.sh's programs), else the installed /etc/rgbd.
 std::string configDirForProgram(const std::filesystem::path& program);
 
+/// A data file the build makes (e.g. share/rgbd/whitened_hog_model.json): `build_path` when it
+/// exists, else the same name under <program>/../share/rgbd (an installed program: the package's
+/// prefix, whatever it is), else `build_path` (so that the error names the expected file).
+std::string dataFilePath(const std::string& build_path);
+
 /// Adds `--config FILE` (default: configDir()/<module>.yaml when it exists) and
 /// `--print-config` to `app`, reading YAML through YamlConfig.
 void enableYamlConfig(CLI::App& app, const std::string& module);

@@ -1,5 +1,7 @@
 #include "rgbd/hog_detector/detector.hpp"
 
+#include "rgbd/config.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
@@ -19,7 +21,7 @@ std::vector<DetectionMethod> allMethods() {
 
 std::string defaultModelPath() {
   if (const char* env = std::getenv("RGBD_DEFAULT_MODEL"); env && *env) return env;
-  return RGBD_DEFAULT_MODEL;
+  return dataFilePath(RGBD_DEFAULT_MODEL);
 }
 
 DetectionMethod parseMethod(const std::string& name) {

@@ -1,5 +1,7 @@
 #include "rgbd/hog_detector/options.hpp"
 
+#include "rgbd/config.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -30,7 +32,7 @@ DetectorParams DetectorOptions::resolve() const {
 
 std::string defaultPrototypePath() {
   if (const char* env = std::getenv("RGBD_DEFAULT_PROTOTYPE"); env && *env) return env;
-  return RGBD_DEFAULT_PROTOTYPE;
+  return dataFilePath(RGBD_DEFAULT_PROTOTYPE);
 }
 
 std::vector<Prototype> DetectorOptions::loadPrototypes() const {

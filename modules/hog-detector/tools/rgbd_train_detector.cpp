@@ -134,6 +134,11 @@ void addModelOptions(CLI::App& app, Config& c) {
   app.add_option("--real-frame-weight", o.objective.real_weight,
                  "In the threshold objective a real calibration frame counts this many generated ones")
       ->capture_default_str();
+  app.add_option("--generated-fp-cap", o.objective.generated_fp_cap,
+                 "Threshold choice on the real calibration frames alone (correct - --fp-weight x false positives), "
+                 "among the thresholds that keep the generated frames without a bag within this many false positives "
+                 "per frame (< 0: off)")
+      ->capture_default_str();
   app.add_option("--photo-colour-weight", o.photo_colour_weight,
                  "Weight of a photo-mask pixel in the bag colour histogram, against a segment pixel")
       ->capture_default_str();

@@ -11,6 +11,26 @@ namespace {
 
 constexpr double kNoScore = 1e300;  // a logit beyond any frame's
 
+// ThresholdObjective::generated_fp_cap: the real frames' correct - fp_weight x false positives at
+// threshold t, when the generated bag-less frames stay within the cap (else far below any).
+double realObjective(const std::vector<FrameInfo>& frames, const std::vector<double>& best,
+                     const std::vector<bool>& best_ok, double t, const ThresholdObjective& objective) {
+  int real_correct = 0, real_fp = 0, gen_correct = 0, gen_bagless = 0, gen_fp_bagless = 0;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const bool shown = best[f] >= t, ok = frames[f].labelled && best_ok[f];
+    if (frames[f].real) {
+      real_correct += shown && ok;
+      real_fp += shown && !ok;
+    } else {
+      gen_correct += shown && ok;
+      gen_bagless += !frames[f].labelled;
+      gen_fp_bagless += shown && !frames[f].labelled;
+    }
+  }
+  if (gen_fp_bagless > objective.generated_fp_cap * gen_bagless) return -1e9 - gen_fp_bagless;
+  return real_correct - objective.fp_weight * real_fp + 1e-3 * gen_correct;
+}
+
 }  // namespace
 
 ThresholdChoice chooseThreshold(const whitened::Combiner& c, const std::vector<SegmentSample>& samples,
@@ -48,7 +68,8 @@ ThresholdChoice chooseThreshold(const whitened::Combiner& c, const std::vector<S
         if (!frames[f].labelled) ++fp_bagless, wfp_bagless += wf;
       }
     }
-    const double j = objective.max_fp_rate >= 0
+    const double j = objective.generated_fp_cap >= 0 ? realObjective(frames, best, best_ok, cand[k], objective)
+                     : objective.max_fp_rate >= 0
                          ? (wfp_bagless <= objective.max_fp_rate * bagless ? wcorrect - 1e-3 * wfp : -1e9 - wfp)
                          : wcorrect - objective.fp_weight * wfp;
     if (j > out.objective) {

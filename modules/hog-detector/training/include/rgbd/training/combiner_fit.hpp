@@ -34,6 +34,10 @@ struct ThresholdObjective {
   double max_fp_rate = -1;    ///< ... unless >= 0: the most correct within this many fp per bag-less frame
   /// Frames are weighted: a real frame counts this many generated ones (1 = all alike).
   double real_weight = 1.0;
+  /// >= 0: the objective counts the real frames alone (correct - fp_weight x false positives), and
+  /// a threshold is admissible only while the generated frames without a bag have at most this many
+  /// false positives per frame (generated frames then only break ties).
+  double generated_fp_cap = -1;
 };
 
 /// A threshold on the frames' best hypotheses and what it gives on the calibration frames.

@@ -4,7 +4,9 @@ add_library(rgbd_hog_detector
   src/detector.cpp
   src/prototype.cpp
   src/options.cpp
-  src/whitened.cpp)
+  src/whitened_model.cpp
+  src/background_stats.cpp
+  src/whitened_scorer.cpp)
 target_include_directories(rgbd_hog_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_hog_detector PUBLIC rgbd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 # OpenMP-free Eigen: keep the node on one core.

@@ -139,6 +139,31 @@ TEST(Split, TheYamlIsTheIssuesSplit) {
   EXPECT_THROW(tinyImageUnseen("images/n02769748_1x.JPEG", 5), std::invalid_argument);
 }
 
+// The validation split (config/composite-validation.yaml) chooses the detector's options: it must
+// sit inside the train side of config/composite.yaml, touching no unseen photo or background.
+TEST(Split, TheValidationSplitLiesInsideTheTrainSide) {
+  if (rgbd::test::sharedDataDir().empty()) GTEST_SKIP() << "the shared data is absent";
+  const SplitConfig real = loadSplitConfig(configPath(), rgbd::test::sharedDataDir());
+  const SplitConfig val =
+      loadSplitConfig(rgbd::test::sourceDir() + "/config/composite-validation.yaml", rgbd::test::sharedDataDir());
+  std::set<std::string> real_train, real_unseen;
+  for (const auto& b : real.train) real_train.insert(b.path);
+  for (const auto& b : real.unseen) real_unseen.insert(b.path);
+  for (const auto* list : {&val.train, &val.unseen})
+    for (const auto& b : *list) {
+      EXPECT_EQ(real_unseen.count(b.path), 0u) << b.path << " is unseen";
+      EXPECT_EQ(real_train.count(b.path), 1u) << b.path << " is not on the train side";
+    }
+  for (const std::string& p : real.unseen_photos) EXPECT_FALSE(val.trainPhoto(p)) << p;
+  for (const std::string& p : val.unseen_photos) EXPECT_EQ(real.unseen_photos.count(p), 0u) << p;
+  const auto fit = loadCutouts(val.instances_csv, val.unseen_photos, false, val.excluded_photos);
+  const auto held = loadCutouts(val.instances_csv, val.unseen_photos, true, val.excluded_photos);
+  EXPECT_EQ(fit.size(), 8u);
+  EXPECT_EQ(held.size(), 4u);
+  for (const auto* list : {&fit, &held})
+    for (const auto& c : *list) EXPECT_EQ(real.unseen_photos.count(c.photo), 0u) << c.name;
+}
+
 TEST(Split, BadYamlIsRefusedNamingTheFile) {
   const fs::path dir = fs::temp_directory_path() / ("composite_yaml_" + std::to_string(::getpid()));
   fs::create_directories(dir / "config");

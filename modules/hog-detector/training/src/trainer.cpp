@@ -58,15 +58,16 @@ void Trainer::addPositives(const cv::Mat& color, const std::vector<cv::Rect>& bo
   if (flip) cv::flip(color, mirrored, 1);
   for (const cv::Rect& box : boxes) {
     if (std::min(box.width, box.height) < options_.min_label_side) continue;
+    cv::Mat lab;  // the box's lightness names its template cluster; a mirror has the same
+    cv::cvtColor(color(box & cv::Rect(0, 0, color.cols, color.rows)), lab, cv::COLOR_RGB2Lab);
+    const double box_light = cv::mean(lab)[0] * 100.0 / 255.0;
     for (int f = 0; f < (flip ? 2 : 1); ++f) {
       const cv::Rect b = f == 0 ? box : cv::Rect(color.cols - box.x - box.width, box.y, box.width, box.height);
       const auto grid = w::canonicalGrid(extractor_, f == 0 ? color : mirrored, b, wc, mc, model_.blur_sigma);
       if (grid.empty()) continue;
       pool.push_back(w::windowVector(grid, mc, mc, blocks));
       aspect.push_back(static_cast<double>(box.width) / box.height);
-      cv::Mat lab;
-      cv::cvtColor(color(box & cv::Rect(0, 0, color.cols, color.rows)), lab, cv::COLOR_RGB2Lab);
-      light.push_back(cv::mean(lab)[0] * 100.0 / 255.0);
+      light.push_back(box_light);
     }
   }
 }

@@ -6,7 +6,8 @@ add_library(rgbd_hog_detector
   src/options.cpp
   src/whitened_model.cpp
   src/background_stats.cpp
-  src/whitened_scorer.cpp)
+  src/whitened_scorer.cpp
+  src/segment_forest.cpp)
 target_include_directories(rgbd_hog_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_hog_detector PUBLIC rgbd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 # OpenMP-free Eigen: keep the node on one core.
@@ -37,6 +38,7 @@ if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGB
   # The trainer as a library (training/): it composes the detector, the segmenter and synth.
   add_library(rgbd_detector_training
     training/src/combiner_fit.cpp
+    training/src/forest_fit.cpp
     training/src/trainer.cpp
     training/src/sources.cpp)
   target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/training/include)
@@ -69,6 +71,8 @@ if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGB
     # side), not on the unseen split: a real frame weighs 3 generated ones in the threshold
     # objective, a false positive costs 2 correct frames (docs/RESULTS.md, session 6: the most
     # validation frames found with no false positive there; generated empty rooms pay for it).
+    # The forest combiner (--combiner forest) is not the default: better on the validation side,
+    # worse on the unseen rooms (docs/RESULTS.md, session 7).
     set(real_args --split-config ${split} --data-dir ${RGBD_SHARED_DATA_DIR}
                   --real-templates ${composites}/composites-train-11 --real-calib ${composites}/composites-train-21
                   --real-frame-weight 3 --fp-weight 2)

@@ -79,6 +79,25 @@ TEST(Compression, ZlibRoundTripAndErrors) {
   EXPECT_THROW(zlibDecompress(packed.data(), packed.size() / 2, data.size()), CodecError);
 }
 
+// RFC 4648's test vectors, and the rejection of what is not base64.
+TEST(Compression, Base64KnownVectorsAndRoundTrip) {
+  auto bytes = [](const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); };
+  EXPECT_EQ(base64Encode(bytes("")), "");
+  EXPECT_EQ(base64Encode(bytes("f")), "Zg==");
+  EXPECT_EQ(base64Encode(bytes("fo")), "Zm8=");
+  EXPECT_EQ(base64Encode(bytes("foo")), "Zm9v");
+  EXPECT_EQ(base64Encode(bytes("foobar")), "Zm9vYmFy");
+  EXPECT_EQ(base64Decode("Zm9vYg=="), bytes("foob"));
+  EXPECT_EQ(base64Decode("Zm9vYmE="), bytes("fooba"));
+  std::vector<uint8_t> all(256);
+  for (int i = 0; i < 256; ++i) all[i] = static_cast<uint8_t>(i);
+  EXPECT_EQ(base64Decode(base64Encode(all)), all);
+  EXPECT_THROW(base64Decode("Zm9"), CodecError);       // not a multiple of 4
+  EXPECT_THROW(base64Decode("Zm9*"), CodecError);      // outside the alphabet
+  EXPECT_THROW(base64Decode("Zg==Zm9v"), CodecError);  // padding before the end
+  EXPECT_THROW(base64Decode("Z==="), CodecError);      // three pads
+}
+
 TEST(FrameCodec, RawRoundTripIsExact) {
   const RgbdFrame f = gradientFrame();
   const frame_t msg = encodeFrame(f, {ColorEncoding::kRaw, 90, DepthEncoding::kRaw, 1});

@@ -1,5 +1,5 @@
 rgbd_add_test(NAME hog_detector_test
-  SOURCES hog_test.cpp detector_test.cpp whitened_test.cpp
+  SOURCES hog_test.cpp detector_test.cpp whitened_test.cpp segment_forest_test.cpp
   LIBS rgbd_hog_detector
   TIMEOUT 120)
 

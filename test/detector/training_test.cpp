@@ -97,6 +97,43 @@ TEST(Training, LogisticSeparatesOneFeature) {
   EXPECT_GT(beta[1], 1.0);
 }
 
+// Held-out predictions come from forests that did not see the scene. Each of 10 scenes has its
+// own value of every shape input, and its segments are all bags or all other segments (by the
+// scene's parity), so only memorising a scene can tell them apart: the forest grown on
+// everything does (in-sample), the held-out predictions cannot.
+TEST(Training, ForestHeldOutPredictionsDoNotSeeTheScene) {
+  std::vector<t::SegmentSample> samples;
+  std::vector<t::FrameInfo> frames;
+  for (int scene = 0; scene < 10; ++scene)
+    for (int k = 0; k < 8; ++k) {
+      const int frame = static_cast<int>(frames.size());
+      frames.push_back({true, true, scene});
+      t::SegmentSample s = sample(frame, 1.0, scene % 2 == 0);
+      s.shape_features = {0.1 * scene, 0.2 * scene, 0.3 * scene, 0.05 * scene};
+      s.depth = 1.0 + scene;
+      s.radius = 0.1 + 0.01 * scene;
+      s.num_points = 100 + 10 * scene;
+      s.box = cv::Rect(0, 0, 10 + scene, 20);
+      samples.push_back(s);
+    }
+  t::ForestFitOptions o;
+  o.forest.min_leaf = 2;
+  const t::ForestFit fit = t::fitForest(rgbd::whitened::kShapeTerm, samples, frames, o);
+  double in_sample_error = 0, held_out_error = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double y = samples[i].positive ? 1.0 : 0.0;
+    const double p = fit.forest.predict(rgbd::whitened::forestInput(rgbd::whitened::kShapeTerm, t::describeSample(samples[i])));
+    const double q = 1.0 / (1.0 + std::exp(-fit.held_out[i]));
+    in_sample_error += std::abs(p - y) / samples.size();
+    held_out_error += std::abs(q - y) / samples.size();
+  }
+  EXPECT_LT(in_sample_error, 0.2);
+  EXPECT_GT(held_out_error, 0.4);
+  // Fewer scenes than folds cannot be held out.
+  const std::vector<t::FrameInfo> one_scene(frames.size(), t::FrameInfo{true, true, 0});
+  EXPECT_THROW(t::fitForest(rgbd::whitened::kShapeTerm, samples, one_scene, o), std::invalid_argument);
+}
+
 TEST(Training, ColourLogRatioIsLaplaceSmoothed) {
   // Bag pixels all in bin 0, other pixels all in bin 1, 2 bins: (3/4) / (1/4) = 3 in bin 0.
   const std::vector<double> llr = t::colourLogRatio({2, 0}, {0, 2});

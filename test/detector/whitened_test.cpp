@@ -163,7 +163,14 @@ w::Model tinyModel(const cv::Mat& prototype) {
   m.colour_llr.assign(w::kColourBins, 0.0);
   // p > 0.5 exactly when z > 8 (the few textured background images here are close to the
   // prototype's own generator: another texture scores up to ~6).
-  for (int terms = 1; terms <= w::kAllTerms; ++terms) m.combiners.push_back(w::Combiner{terms, {1, 0, 0}, -8.0, 0.5});
+  for (int terms = 1; terms <= w::kAllTerms; ++terms) {
+    w::Combiner c;
+    c.terms = terms;
+    c.weights = {1, 0, 0};
+    c.bias = -8.0;
+    c.threshold = 0.5;
+    m.combiners.push_back(c);
+  }
   return m;
 }
 
@@ -283,6 +290,37 @@ TEST(WhitenedHog, ModelFileRoundTrip) {
   // Same scores from the reloaded model.
   const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 8);
   EXPECT_EQ(w::Scorer(m).hogTerm(img, {40, 40, 80, 90}).hog, w::Scorer(back).hogTerm(img, {40, 40, 80, 90}).hog);
+}
+
+// A forest combiner travels in the file (packed) and predicts the same after reloading; a
+// damaged one is refused naming the file.
+TEST(WhitenedHog, ModelFileKeepsTheForest) {
+  w::Model m = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3));
+  cv::Mat x(300, 14, CV_32F), y(300, 1, CV_32F), wt = cv::Mat::ones(300, 1, CV_32F);
+  cv::randu(x, 0.0, 1.0);
+  for (int i = 0; i < 300; ++i) y.at<float>(i) = x.at<float>(i, 0) > 0.5f ? 1.0f : 0.0f;
+  for (auto& c : m.combiners)
+    if (c.terms == w::kAllTerms) c.forest = w::SegmentForest::train(x, y, wt, {});
+  rgbd::test::TempDir dir;
+  const std::string path = dir.str() + "/forest.json";
+  m.save(path);
+  const w::Model back = w::Model::load(path);
+  ASSERT_FALSE(back.combiner(w::kAllTerms).forest.empty());
+  EXPECT_TRUE(back.combiner(w::kHogTerm).forest.empty());
+  for (int i = 0; i < 20; ++i) {
+    const std::vector<float> v(x.ptr<float>(i), x.ptr<float>(i) + 14);
+    EXPECT_EQ(back.combiner(w::kAllTerms).forest.predict(v), m.combiner(w::kAllTerms).forest.predict(v));
+  }
+  nlohmann::json j = m.toJson();
+  for (auto& c : j["combiners"])
+    if (c.contains("forest")) c["forest"]["data"] = "AAAA";
+  std::ofstream(dir.str() + "/bad.json") << j.dump();
+  try {
+    w::Model::load(dir.str() + "/bad.json");
+    ADD_FAILURE() << "a damaged forest was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+  }
 }
 
 // The model's blur (a kernel made once, sepFilter2D) is OpenCV's Gaussian blur, and it is what

@@ -2,6 +2,8 @@
 // row drawn in the bar chart and the PR plot, any number of methods coloured.
 #include <gtest/gtest.h>
 
+#include "rgbd/compression.hpp"
+
 #include <regex>
 #include <set>
 

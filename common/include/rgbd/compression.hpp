@@ -1,8 +1,10 @@
 #pragma once
-// zlib (RFC 1950) compression of byte buffers, for depth and label images.
+// zlib (RFC 1950) compression of byte buffers, for depth and label images, and base64
+// (RFC 4648) text of bytes, for binary data inside JSON files.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace rgbd {
@@ -20,5 +22,10 @@ std::vector<uint8_t> zlibDecompress(const uint8_t* data, size_t size, size_t exp
 
 /// The same into `out` (`expected_size` bytes, e.g. an image's pixels): no extra copy.
 void zlibDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t expected_size);
+
+/// The standard alphabet with '=' padding, no line breaks.
+std::string base64Encode(const std::vector<uint8_t>& bytes);
+/// Throws CodecError on a character outside the alphabet or a length that is not a multiple of 4.
+std::vector<uint8_t> base64Decode(const std::string& text);
 
 }  // namespace rgbd

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "rgbd/compression.hpp"
+
 namespace rgbd {
 
 namespace {
@@ -165,20 +167,6 @@ std::string htmlEscape(const std::string& s) {
     }
   }
   return o;
-}
-
-std::string base64Encode(const std::vector<unsigned char>& in) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  for (size_t i = 0; i < in.size(); i += 3) {
-    const unsigned v = in[i] << 16 | (i + 1 < in.size() ? in[i + 1] << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
-    out += k[v >> 18 & 63];
-    out += k[v >> 12 & 63];
-    out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
-    out += i + 2 < in.size() ? k[v & 63] : '=';
-  }
-  return out;
 }
 
 std::string table1BarChartSvg(const Table1& t) {

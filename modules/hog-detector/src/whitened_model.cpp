@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rgbd/compression.hpp"
+
 namespace rgbd::whitened {
 
 using hog::kBlockLength;
@@ -77,6 +79,8 @@ double logitOf(double p) {
   return std::log(p / (1.0 - p));
 }
 
+double forestLogit(double p) { return logitOf(std::clamp(p, 1e-6, 1.0 - 1e-6)); }
+
 std::vector<double> frameMargins(const std::vector<cv::Rect>& boxes, const std::vector<double>& z) {
   std::vector<double> out(boxes.size(), 0.0);
   for (size_t i = 0; i < boxes.size(); ++i) {
@@ -111,6 +115,23 @@ const nlohmann::json& key(const nlohmann::json& j, const char* k, const std::str
   return j.at(k);
 }
 
+// A forest's OpenCV text is ~300 bytes a node; zlib makes it ~8 times smaller.
+nlohmann::json packText(const std::string& text) {
+  const auto z = zlibCompress(reinterpret_cast<const uint8_t*>(text.data()), text.size(), 9);
+  return {{"encoding", "zlib+base64"}, {"bytes", text.size()}, {"data", base64Encode(z)}};
+}
+
+std::string unpackText(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object() || j.value("encoding", "") != "zlib+base64") bad(file, "forest must be zlib+base64 encoded");
+  try {
+    const auto z = base64Decode(key(j, "data", file).get<std::string>());
+    const auto bytes = zlibDecompress(z.data(), z.size(), key(j, "bytes", file).get<size_t>());
+    return std::string(bytes.begin(), bytes.end());
+  } catch (const CodecError& e) {
+    bad(file, std::string("forest: ") + e.what());
+  }
+}
+
 }  // namespace
 
 const Combiner& Model::combiner(int terms) const {
@@ -137,11 +158,13 @@ nlohmann::json Model::toJson() const {
     j["shape"].push_back({{"feature", g.feature}, {"pos_mean", g.pos_mean}, {"pos_sd", g.pos_sd},
                           {"neg_mean", g.neg_mean}, {"neg_sd", g.neg_sd}, {"clamp", g.clamp}});
   j["colour_llr"] = colour_llr;
-  for (const Combiner& c : combiners)
-    j["combiners"].push_back({{"terms", termsName(c.terms)}, {"weights", c.weights}, {"bias", c.bias},
-                              {"margin_weight", c.margin_weight},
-                              {"threshold", c.threshold}, {"train_recall", c.train_recall},
-                              {"train_fp_per_frame", c.train_fp_per_frame}});
+  for (const Combiner& c : combiners) {
+    nlohmann::json cj = {{"terms", termsName(c.terms)}, {"weights", c.weights}, {"bias", c.bias},
+                         {"margin_weight", c.margin_weight}, {"threshold", c.threshold},
+                         {"train_recall", c.train_recall}, {"train_fp_per_frame", c.train_fp_per_frame}};
+    if (!c.forest.empty()) cj["forest"] = packText(c.forest.toText());
+    j["combiners"].push_back(std::move(cj));
+  }
   j["training"] = training;
   return j;
 }
@@ -213,6 +236,9 @@ Model Model::fromJson(const nlohmann::json& j, const std::string& file) {
       if (!std::isfinite(cb.margin_weight)) bad(file, "margin_weight must be finite");
       cb.train_recall = c.value("train_recall", 0.0);
       cb.train_fp_per_frame = c.value("train_fp_per_frame", 0.0);
+      if (c.contains("forest"))  // absent in logistic models
+        cb.forest = SegmentForest::fromText(unpackText(c.at("forest"), file),
+                                            static_cast<int>(forestInput(cb.terms, {}).size()), file);
       m.combiners.push_back(cb);
     }
     if (m.combiners.empty()) bad(file, "no combiners");

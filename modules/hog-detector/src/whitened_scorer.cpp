@@ -14,6 +14,19 @@ using hog::kCellSize;
 
 // ---------------------------------------------------------------- scoring
 
+SegmentDescription describe(const SegmentScore& score, const Segment& seg) {
+  SegmentDescription d;
+  d.z = score.hog;
+  d.margin = score.margin;
+  d.shape = shapeFeatures(seg);
+  d.points = seg.num_points;
+  d.depth_m = seg.centroid.z();
+  d.radius_m = seg.radius;
+  d.lab = seg.mean_lab;
+  d.aspect = score.box.height > 0 ? static_cast<double>(score.box.width) / score.box.height : 1.0;
+  return d;
+}
+
 hog::BlockGrid canonicalGrid(const hog::HogExtractor& extractor, const cv::Mat& color, const cv::Rect& box,
                              int box_cells, int margin_cells, double blur_sigma) {
   const int side = (box_cells + 2 * margin_cells) * kCellSize;
@@ -176,7 +189,14 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
   for (size_t i = 0; i < out.size(); ++i) {
     SegmentScore& s = out[i];
     s.margin = (terms_ & kHogTerm) ? static_cast<float>(margins[i]) : 0.0f;
-    s.logit = combiner_.logit(s.hog, s.shape, s.colour, s.margin);
+    if (combiner_.forest.empty()) {
+      s.logit = combiner_.logit(s.hog, s.shape, s.colour, s.margin);
+    } else {
+      const Segment* seg = nullptr;
+      for (const Segment& c : segmentation.segments)
+        if (c.id == s.segment_id) seg = &c;
+      s.logit = forestLogit(combiner_.forest.predict(forestInput(terms_, describe(s, *seg))));
+    }
     s.probability = static_cast<float>(1.0 / (1.0 + std::exp(-s.logit)));
   }
   return out;

@@ -157,6 +157,23 @@ void addModelOptions(CLI::App& app, Config& c) {
       ->capture_default_str();
   app.add_option("--whitened-min-side", o.min_segment_side, "As hog-detector's: thinner segment boxes are not scored")
       ->capture_default_str();
+  app.add_option("--combiner", o.combiner,
+                 "How the terms combine: logistic (a weighted sum of the HOG, shape and colour terms) or forest (a "
+                 "regression forest over their raw features; its threshold on held-out predictions, by scene)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"logistic", "forest"}));
+  app.add_option("--forest-trees", o.forest.forest.trees, "--combiner forest: trees")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--forest-depth", o.forest.forest.max_depth, "--combiner forest: deepest split")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 30));
+  app.add_option("--forest-min-leaf", o.forest.forest.min_leaf, "--combiner forest: fewest samples to split a node")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--forest-folds", o.forest.folds, "--combiner forest: held-out folds (by scene) for the threshold")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 20));
 }
 
 void addEvaluateOptions(CLI::App& app, Config& c) {
@@ -209,6 +226,9 @@ int train(const Config& c) {
                            {"frames_per_preset", c.frames}, {"presets", presets},         {"photos", c.photos},
                            {"background_dirs", c.background_dirs}, {"fp_weight", options.objective.fp_weight},
                            {"bagless_copies", c.bagless_copies},   {"segmenter_mode", c.segmenter.mode}};
+  if (options.combiner == "forest")  // (logistic models keep the record they had before the forest)
+    record["forest"] = {{"trees", options.forest.forest.trees}, {"max_depth", options.forest.forest.max_depth},
+                        {"min_leaf", options.forest.forest.min_leaf}, {"folds", options.forest.folds}};
   firstPass(trainer, c, {presets, tseeds, c.frames, c.bagless_copies}, record);
   if (!c.real_template_dirs.empty()) record["real_template_dirs"] = c.real_template_dirs;
   if (!c.real_background_dirs.empty()) record["real_background_dirs"] = c.real_background_dirs;

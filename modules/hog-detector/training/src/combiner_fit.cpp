@@ -35,13 +35,21 @@ double realObjective(const std::vector<FrameInfo>& frames, const std::vector<dou
 
 ThresholdChoice chooseThreshold(const whitened::Combiner& c, const std::vector<SegmentSample>& samples,
                                 const std::vector<FrameInfo>& frames, const ThresholdObjective& objective) {
+  std::vector<double> logits;
+  logits.reserve(samples.size());
+  for (const auto& s : samples) logits.push_back(c.logit(s.hog, s.shape, s.colour, s.margin));
+  return chooseThreshold(logits, samples, frames, objective);
+}
+
+ThresholdChoice chooseThreshold(const std::vector<double>& logits, const std::vector<SegmentSample>& samples,
+                                const std::vector<FrameInfo>& frames, const ThresholdObjective& objective) {
   // First pass: each frame's best hypothesis and whether it is on the bag.
   std::vector<double> best(frames.size(), -kNoScore);
   std::vector<bool> best_ok(frames.size(), false);
-  for (const auto& s : samples) {
-    const double l = c.logit(s.hog, s.shape, s.colour, s.margin);
-    if (l > best[s.frame]) {
-      best[s.frame] = l;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const SegmentSample& s = samples[i];
+    if (logits[i] > best[s.frame]) {
+      best[s.frame] = logits[i];
       best_ok[s.frame] = s.window_in_label;
     }
   }

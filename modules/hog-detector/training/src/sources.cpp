@@ -102,7 +102,9 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
         for (int i = 0; i < gen.size(); ++i, ++n) {
           synth::SynthFrame f = gen.render(i);
           f.frame.seq = trainer.calibrationFrames();
-          trainer.addCalibrationFrame(f.frame.color, segmenter.compute(f.frame), boxesOf(f.labels), false);
+          // The bag-less copy is the same room: the same scene.
+          trainer.addCalibrationFrame(f.frame.color, segmenter.compute(f.frame), boxesOf(f.labels), false,
+                                      name + "@" + std::to_string(seed));
         }
       }
   return n;
@@ -119,12 +121,22 @@ void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool f
   }
 }
 
+namespace {
+std::string sceneName(const std::string& folder) {
+  std::filesystem::path p(folder);
+  if (p.filename().empty()) p = p.parent_path();  // "dir/"
+  return p.filename().string();
+}
+}  // namespace
+
 int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder) {
   const SequenceFolder seq = SequenceFolder::open(folder);
   for (size_t i = 0; i < seq.size(); ++i) {
     RgbdFrame frame = seq.load(i);
     frame.seq = static_cast<int64_t>(i);
-    trainer.addCalibrationFrame(frame.color, segmenter.compute(frame), boxesOf(seq.labels(i)), true);
+    // Composites of one background made with other seeds are the same scene: the folder's name.
+    trainer.addCalibrationFrame(frame.color, segmenter.compute(frame), boxesOf(seq.labels(i)), true,
+                                sceneName(folder));
   }
   return static_cast<int>(seq.size());
 }

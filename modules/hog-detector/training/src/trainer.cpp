@@ -155,16 +155,26 @@ void Trainer::buildTemplates() {
   // The second pass scores segments by the HOG term alone.
   model_.shape.assign(4, w::GaussianRatio{});
   model_.colour_llr.assign(w::kColourBins, 0.0);
-  model_.combiners = {w::Combiner{w::kHogTerm, {1, 0, 0}, 0, 0}};
+  w::Combiner hog_only;
+  hog_only.terms = w::kHogTerm;
+  hog_only.weights = {1, 0, 0};
+  hog_only.bias = 0;
+  hog_only.threshold = 0;
+  model_.combiners = {hog_only};
   hog_only_ = std::make_unique<w::Scorer>(model_, w::kHogTerm, options_.min_segment_side);
   templates_built_ = true;
 }
 
 void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg, const std::vector<cv::Rect>& labels,
-                                  bool real) {
+                                  bool real, const std::string& scene) {
   if (!templates_built_) throw std::logic_error("addCalibrationFrame() before buildTemplates()");
   const int fi = static_cast<int>(frames_.size());
-  frames_.push_back({!labels.empty(), real});
+  int group = static_cast<int>(std::find(scenes_.begin(), scenes_.end(), scene) - scenes_.begin());
+  if (scene.empty() || group == static_cast<int>(scenes_.size())) {
+    group = static_cast<int>(scenes_.size());
+    scenes_.push_back(scene.empty() ? "#" + std::to_string(fi) : scene);
+  }
+  frames_.push_back({!labels.empty(), real, group});
   const auto hists = w::Scorer::colourHistograms(color, seg);
   for (const w::SegmentScore& s : hog_only_->score(color, seg)) {
     size_t k = 0;
@@ -181,6 +191,10 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     smp.negative = !centreInside(sg.bbox, labels) && best_iou < 0.1;
     smp.shape_features = w::shapeFeatures(sg);
     smp.hist = hists[k];
+    smp.num_points = sg.num_points;
+    smp.depth = sg.centroid.z();
+    smp.radius = sg.radius;
+    smp.mean_lab = sg.mean_lab;
     samples_.push_back(std::move(smp));
   }
 }
@@ -199,11 +213,13 @@ void Trainer::addColourExamples(const cv::Mat& color, const cv::Mat& mask) {
 void Trainer::writeSamples(const std::string& path) const {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("'" + path + "': cannot write");
-  std::fprintf(f, "frame,labelled,positive,negative,in_label,hog,e0,e1,e2,h,x,y,w,h_px,hist\n");
+  std::fprintf(f, "frame,real,labelled,positive,negative,in_label,hog,margin,e0,e1,e2,h,x,y,w,h_px,points,depth,radius,L,A,B,hist\n");
   for (const auto& s : samples_) {
-    std::fprintf(f, "%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,", s.frame, frames_[s.frame].labelled ? 1 : 0,
-                 s.positive, s.negative, s.window_in_label, s.hog, s.shape_features[0], s.shape_features[1],
-                 s.shape_features[2], s.shape_features[3], s.box.x, s.box.y, s.box.width, s.box.height);
+    std::fprintf(f, "%d,%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f,%.4f,%.2f,%.2f,%.2f,", s.frame,
+                 frames_[s.frame].real ? 1 : 0, frames_[s.frame].labelled ? 1 : 0, s.positive, s.negative,
+                 s.window_in_label, s.hog, s.margin, s.shape_features[0], s.shape_features[1], s.shape_features[2],
+                 s.shape_features[3], s.box.x, s.box.y, s.box.width, s.box.height, s.num_points, s.depth, s.radius,
+                 s.mean_lab[0], s.mean_lab[1], s.mean_lab[2]);
     for (int b = 0; b < w::kColourBins; ++b) std::fprintf(f, b ? " %d" : "%d", s.hist[b]);
     std::fprintf(f, "\n");
   }
@@ -245,6 +261,13 @@ void Trainer::fitTerms() {
 }
 
 w::Combiner Trainer::fitCombiner(int terms, nlohmann::json& subsets) const {
+  if (options_.combiner == "forest") {
+    w::Combiner cb;
+    cb.terms = terms;
+    ForestFit fit = fitForest(terms, samples_, frames_, options_.forest);
+    cb.forest = std::move(fit.forest);
+    return withThreshold(cb, chooseThreshold(fit.held_out, samples_, frames_, options_.objective), subsets);
+  }
   std::vector<int> cols;
   for (int k = 0; k < 3; ++k)
     if (terms & (1 << k)) cols.push_back(k);
@@ -292,16 +315,22 @@ w::Combiner Trainer::fitCombiner(int terms, nlohmann::json& subsets) const {
                    w::termsName(terms), d.shape, d.colour, d.margin, d.objective, d.smoothed);
     }
   }
+  return withThreshold(cb, best, subsets);
+}
+
+w::Combiner Trainer::withThreshold(w::Combiner cb, const ThresholdChoice& best, nlohmann::json& subsets) const {
   const int labelled = counts_.calib_frames - counts_.calib_bagless;
   cb.threshold = best.threshold;
   cb.train_recall = labelled > 0 ? static_cast<double>(best.correct) / labelled : 0;
   cb.train_fp_per_frame = counts_.calib_bagless > 0 ? static_cast<double>(best.fp_bagless) / counts_.calib_bagless : 0;
-  subsets.push_back({{"terms", w::termsName(terms)}, {"correct_frames", best.correct}, {"false_positives", best.fp},
+  subsets.push_back({{"terms", w::termsName(cb.terms)}, {"correct_frames", best.correct}, {"false_positives", best.fp},
                      {"false_positives_bagless", best.fp_bagless}});
-  spdlog::info("terms {}: weights hog {:.3f} shape {:.3f} colour {:.3f} margin {:.2f} bias {:.3f}; threshold {:.3f}: "
-               "{}/{} frames correct, {} false positives ({} in {} frames without a bag)",
-               w::termsName(terms), cb.weights[0], cb.weights[1], cb.weights[2], cb.margin_weight, cb.bias,
-               cb.threshold, best.correct, labelled, best.fp, best.fp_bagless, counts_.calib_bagless);
+  const std::string how = !cb.forest.empty() ? std::string("forest (held out by scene)")
+                          : fmt::format("weights hog {:.3f} shape {:.3f} colour {:.3f} margin {:.2f} bias {:.3f}",
+                                        cb.weights[0], cb.weights[1], cb.weights[2], cb.margin_weight, cb.bias);
+  spdlog::info("terms {}: {}; threshold {:.3f}: {}/{} frames correct, {} false positives ({} in {} frames without a bag)",
+               w::termsName(cb.terms), how, cb.threshold, best.correct, labelled, best.fp, best.fp_bagless,
+               counts_.calib_bagless);
   return cb;
 }
 

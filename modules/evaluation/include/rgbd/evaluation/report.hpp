@@ -18,7 +18,6 @@ cv::Scalar rowColourRgb(size_t i);
 std::vector<size_t> rowColourIndices(const std::vector<std::string>& rows);
 
 std::string htmlEscape(const std::string& s);
-std::string base64Encode(const std::vector<unsigned char>& bytes);
 
 /// Grouped bars: one group per sequence (plus the mean), one bar per row.
 std::string table1BarChartSvg(const Table1& t);

@@ -15,8 +15,9 @@
 //    log extents and height above the support plane, learned on generated scenes;
 //  - colour term: mean log-likelihood ratio of the segment's pixels in a coarse
 //    L*a*b* histogram (bag vs other segments), learned likewise;
-//  - a logistic combination of the terms and a threshold on it, learned on generated
-//    scenes, one per subset of terms (for the ablation).
+//  - a combination of the terms and a threshold on it, one per subset of terms (for the
+//    ablation), learned on calibration frames: either logistic (the weighted sum of the terms
+//    above) or a forest over the terms' raw features (segment_forest.hpp).
 // The model (templates, background statistics, terms, weights, thresholds) is a JSON
 // file written by rgbd-train-detector.
 #include <Eigen/Core>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "rgbd/hog_detector/hog.hpp"
+#include "rgbd/hog_detector/segment_forest.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd::whitened {
@@ -101,7 +103,8 @@ inline constexpr int kColourBinsL = 4, kColourBinsA = 6, kColourBinsB = 6;
 inline constexpr int kColourBins = kColourBinsL * kColourBinsA * kColourBinsB;
 int colourBin(const cv::Vec3b& lab8);
 
-/// Logistic combination of the terms in `terms` (bits): p = 1 / (1 + exp(-(bias + sum weight_k term_k))).
+/// Combination of the terms in `terms` (bits): logistic, p = 1 / (1 + exp(-(bias + sum weight_k term_k))),
+/// or, when `forest` is not empty, the forest's probability over forestInput(terms, ...).
 struct Combiner {
   int terms = kAllTerms;
   std::array<double, 3> weights{0, 0, 0};  ///< hog, shape, colour (0 for terms outside the subset)
@@ -113,6 +116,7 @@ struct Combiner {
   /// +-kMarginClamp. A bag stands out of its frame; in a room without one the best segment
   /// has rivals (chair backs and seats score alike). 0 = the segment alone (older models).
   double margin_weight = 0;
+  SegmentForest forest;  ///< empty: the logistic combination
   /// bias + the weighted terms: thresholds are compared here, where p = sigmoid(logit) near 1
   /// (bags scoring 20 and more) still differ.
   double logit(double hog, double shape, double colour, double margin = 0) const;
@@ -121,6 +125,8 @@ struct Combiner {
 
 /// log(p / (1 - p)): -inf for p <= 0, +inf for p >= 1.
 double logitOf(double p);
+/// A forest's probability as a finite logit: p clamped to [1e-6, 1 - 1e-6] first.
+double forestLogit(double p);
 
 inline constexpr double kMarginIou = 0.3, kMarginClamp = 10.0;
 /// Per window, its z minus the best z of the windows that overlap it by IoU < kMarginIou
@@ -179,6 +185,9 @@ struct SegmentScore {
   float probability = 0;  ///< the combiner's output
   double logit = -1e300;  ///< the same before the sigmoid (for the threshold)
 };
+
+/// What the forest combiner sees of a scored segment (its window's aspect, not the segment box's).
+SegmentDescription describe(const SegmentScore& score, const Segment& seg);
 
 /// Scores the segments of a frame with a model.
 class Scorer {

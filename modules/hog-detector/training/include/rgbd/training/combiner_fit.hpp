@@ -21,11 +21,16 @@ struct SegmentSample {
   double hog = 0, shape = 0, colour = 0, margin = 0;
   std::array<double, 4> shape_features{};
   std::vector<int> hist;
+  // The segment itself (writeSamples; for studying new terms).
+  int num_points = 0;
+  double depth = 0, radius = 0;
+  cv::Vec3f mean_lab{0, 0, 0};
 };
 
 struct FrameInfo {
   bool labelled = false;
   bool real = false;  ///< a real (or composite) frame, not a generated one
+  int group = 0;      ///< frames of one scene share a group (held-out folds keep a group together)
 };
 
 /// How a threshold is chosen over the frames' best hypotheses.
@@ -50,6 +55,9 @@ struct ThresholdChoice {
 /// The threshold for combiner `c` over each frame's best hypothesis (what Table 1 scores),
 /// compared as logits (p saturates near 1). Ties keep the lower threshold.
 ThresholdChoice chooseThreshold(const whitened::Combiner& c, const std::vector<SegmentSample>& samples,
+                                const std::vector<FrameInfo>& frames, const ThresholdObjective& objective);
+/// The same over given per-sample logits (e.g. a forest's held-out predictions).
+ThresholdChoice chooseThreshold(const std::vector<double>& logits, const std::vector<SegmentSample>& samples,
                                 const std::vector<FrameInfo>& frames, const ThresholdObjective& objective);
 
 /// A combination z + shape x S + colour x C + margin x m and its frame objective.

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <memory>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "rgbd/hog_detector/whitened.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/training/combiner_fit.hpp"
+#include "rgbd/training/forest_fit.hpp"
 
 namespace rgbd::training {
 
@@ -42,6 +44,10 @@ struct TrainerOptions {
   /// Extra weight of colour pixels from photo masks (addColourExamples) against segment pixels.
   double photo_colour_weight = 1.0;
   ThresholdObjective objective;
+  /// The combiner: "logistic" (the weighted sum of the terms) or "forest" (segment_forest.hpp;
+  /// its threshold on held-out predictions by scene).
+  std::string combiner = "logistic";
+  ForestFitOptions forest;
 };
 
 /// Counts of what the trainer has seen (they go into the model's `training` record).
@@ -71,8 +77,10 @@ class Trainer {
   void buildTemplates();
 
   // ---- second pass; needs buildTemplates()
+  /// `scene`: frames of one scene (a sequence folder, a generated room) share it, so that the
+  /// forest's held-out folds keep them together; empty = a scene of its own.
   void addCalibrationFrame(const cv::Mat& color, const Segmentation& segmentation, const std::vector<cv::Rect>& labels,
-                           bool real);
+                           bool real, const std::string& scene = {});
   /// Pixels of a photo's object (mask != 0) as extra bag colour (RGB image).
   void addColourExamples(const cv::Mat& color, const cv::Mat& mask);
 
@@ -91,6 +99,8 @@ class Trainer {
   void fitTerms();
   void fitCombiners(nlohmann::json& subsets);
   whitened::Combiner fitCombiner(int terms, nlohmann::json& subsets) const;
+  /// The combiner with its threshold and calibration figures (also logged and added to `subsets`).
+  whitened::Combiner withThreshold(whitened::Combiner cb, const ThresholdChoice& best, nlohmann::json& subsets) const;
   void addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples);
   void addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind);
 
@@ -110,6 +120,7 @@ class Trainer {
   // second pass
   std::vector<SegmentSample> samples_;
   std::vector<FrameInfo> frames_;
+  std::vector<std::string> scenes_;  ///< FrameInfo::group indexes this
   std::vector<double> photo_colour_;
   TrainerCounts counts_;
 };

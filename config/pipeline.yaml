@@ -27,6 +27,10 @@ modules:
   - name: cloud-filter
     command: [cloud-filter]            # --mode paper for the report's VoxelGrid + MLS
   - name: kinect-capture
-    # The generated 13-sequence suite, looped, at the sensor's 30 Hz. For a sensor:
+    # The generated 13-sequence suite (20 frames each), looped, at the sensor's 30 Hz. It is
+    # rendered once at start (~3 s, ~400 MB) and replayed from memory, so that capture costs
+    # what a sensor's driver costs (decoded frames; encoding stays per frame), not the renderer's
+    # ~11 ms a frame. For a sensor:
     # [kinect-capture, --source, "openni2:"] or "freenect:0"; a recording: --source rec.oni
-    command: [kinect-capture, --source, "synthetic:suite", --loop, --max-rate, "30", --stamp, now]
+    command: [kinect-capture, --source, "synthetic:suite?frames=20", --preload, "260", --loop, --max-rate, "30",
+              --stamp, now]

@@ -1,6 +1,7 @@
 # rgbd_synth: the virtual Kinect (no LCM inside) and the rgbd-synth program.
 add_library(rgbd_synth
   src/generator.cpp
+  src/shading.cpp
   src/scene_builder.cpp
   src/mesh_builders.cpp
   src/textures.cpp

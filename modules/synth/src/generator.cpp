@@ -10,28 +10,18 @@
 
 #include "random.hpp"
 #include "rgbd/synth/generator.hpp"
+#include "render_passes.hpp"
 #include "scene.hpp"
 
 namespace rgbd::synth {
 namespace {
 
+using render::GBuffer;
+using render::View;
+
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNear = 0.05f;
 
-/// The visible surface of every pixel, as separate arrays so the room pass vectorises.
-struct GBuffer {
-  std::vector<float> z;         ///< depth along the optical axis, metres
-  std::vector<float> b1, b2;    ///< barycentrics of vertices 1 and 2 (meshes only)
-  std::vector<int32_t> tri;     ///< triangle index, or the room face 0..5
-  std::vector<int32_t> mesh;    ///< -1 = room
-  void resize(size_t n) {
-    z.resize(n);
-    b1.resize(n);
-    b2.resize(n);
-    tri.resize(n);
-    mesh.resize(n);
-  }
-};
 
 struct ClipVertex {
   Vec3 p;  ///< camera coordinates
@@ -103,12 +93,6 @@ void rasterTriangle(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>* cor
   }
 }
 
-struct View {
-  Mat3 r_wc;  ///< world from camera (may be a reflection: the world is x right, y up, z forward)
-  Vec3 eye;
-  float fx, fy, cx, cy;
-  int w, h;
-};
 
 template <typename Emit>
 void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emit) {
@@ -161,16 +145,89 @@ void rasterMesh(const Mesh& m, const View& v, std::vector<Vec3>& cam, Emit&& emi
   }
 }
 
-/// Linear radiance to 8-bit sRGB through a table, indexed by radiance * 4096 in [0, 4096].
-const std::array<uint8_t, 4097> kSrgbLut = [] {
-    std::array<uint8_t, 4097> t{};
-    for (int i = 0; i <= 4096; ++i) {
-      const double l = i / 4096.0;
-      const double s = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
-      t[i] = static_cast<uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
+
+/// Pass 1, the room: the exit point of the ray from inside the box. Per axis, the distance to
+/// the wall the ray heads to, in plain loops that vectorise; then the nearest of the three.
+void traceRoom(const Scene& sc, const View& view, GBuffer& gb) {
+  const int w = view.w, h = view.h;
+  const Vec3 ray_dx = view.rayDx();
+  const Vec3 to_hi = sc.room_max - view.eye, to_lo = sc.room_min - view.eye;
+  thread_local std::vector<float> wall_t;
+  wall_t.resize(3 * static_cast<size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    const Vec3 r0 = view.rowRay(y);
+    for (int a = 0; a < 3; ++a) {
+      const float r = r0[a], dx = ray_dx[a], hi = to_hi[a], lo = to_lo[a];
+      float* t = wall_t.data() + static_cast<size_t>(a) * w;
+      for (int x = 0; x < w; ++x) {
+        const float d = r + static_cast<float>(x) * dx;
+        const float v = (d > 0 ? hi : lo) / d;
+        t[x] = v > 0 ? v : kInf;  // parallel to the walls (or the eye on one)
+      }
     }
-    return t;
-}();
+    const float* t0 = wall_t.data();
+    const float* t1 = t0 + w;
+    const float* t2 = t1 + w;
+    float* zr = gb.z.data() + static_cast<size_t>(y) * w;
+    int32_t* fr = gb.tri.data() + static_cast<size_t>(y) * w;
+    int32_t* mr = gb.mesh.data() + static_cast<size_t>(y) * w;
+    const float r_x = r0.x(), r_y = r0.y(), r_z = r0.z(), dx_x = ray_dx.x(), dx_y = ray_dx.y(), dx_z = ray_dx.z();
+    for (int x = 0; x < w; ++x) {
+      const float fx = static_cast<float>(x);
+      // Face 2a + 1 is the wall at room_max[a], reached when the ray's component a is positive.
+      const int32_t f0 = r_x + fx * dx_x > 0 ? 1 : 0, f1 = r_y + fx * dx_y > 0 ? 3 : 2, f2 = r_z + fx * dx_z > 0 ? 5 : 4;
+      const float a0 = t0[x], a1 = t1[x], a2 = t2[x];
+      const float b01 = std::min(a0, a1);
+      const int32_t g01 = a1 < a0 ? f1 : f0;
+      zr[x] = std::min(b01, a2);
+      fr[x] = a2 < b01 ? f2 : g01;
+      mr[x] = -1;
+    }
+  }
+}
+
+/// Pass 2, the meshes, z-buffered over the room.
+void zBufferMeshes(const Scene& sc, const View& view, GBuffer& gb) {
+  const int w = view.w;
+  std::vector<Vec3> cam;
+  for (size_t mi = 0; mi < sc.meshes.size(); ++mi) {
+    // w by value: were its address taken, the vectorised loops could not trust their bound.
+    rasterMesh(sc.meshes[mi], view, cam, [&, w](int x, int y, int t, const Fragment& f) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (f.z < gb.z[i]) {
+        const Vec3 b = f.barycentric();
+        gb.z[i] = f.z;
+        gb.tri[i] = t;
+        gb.mesh[i] = static_cast<int32_t>(mi);
+        gb.b1[i] = b.y();
+        gb.b2[i] = b.z();
+      }
+    });
+  }
+}
+
+/// Pass 4, the labels: the box of each bag's visible pixels (bags under min_visible_pixels get none).
+std::vector<LabelBox> bagBoxes(const cv::Mat& bag_ids, int bag_count, int min_visible_pixels) {
+  const int w = bag_ids.cols, h = bag_ids.rows;
+  std::vector<int> count(bag_count + 1, 0);
+  std::vector<cv::Point> lo_pt(bag_count + 1, cv::Point(w, h)), hi_pt(bag_count + 1, cv::Point(-1, -1));
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* brow = bag_ids.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const int b = brow[x];
+      if (!b) continue;
+      ++count[b];
+      lo_pt[b].x = std::min(lo_pt[b].x, x);
+      lo_pt[b].y = std::min(lo_pt[b].y, y);
+      hi_pt[b].x = std::max(hi_pt[b].x, x);
+      hi_pt[b].y = std::max(hi_pt[b].y, y);
+    }
+  }
+  std::vector<LabelBox> labels;
+  for (int b = 1; b <= bag_count; ++b)
+    if (count[b] >= min_visible_pixels) labels.push_back({cv::Rect(lo_pt[b], hi_pt[b] + cv::Point(1, 1)), "backpack"});
+  return labels;
+}
 
 }  // namespace
 
@@ -256,204 +313,16 @@ SynthFrame SequenceGenerator::render(int index) const {
   view.cy = static_cast<float>(cm.cy);
   view.w = cm.width;
   view.h = cm.height;
-  const int w = view.w, h = view.h;
   // Reused per thread: fresh buffers per frame cost page faults.
   thread_local GBuffer gb;
-  gb.resize(static_cast<size_t>(w) * h);
-  // The camera ray of pixel (x, y) is ray(y) + x * ray_dx, with unit camera z, so a distance
-  // along it is the depth.
-  const Vec3 ray_dx = view.r_wc.col(0) / view.fx;
-  auto rowRay = [&view](int y) { return Vec3(view.r_wc * Vec3((0 - view.cx) / view.fx, (y - view.cy) / view.fy, 1.0f)); };
-
-  // 1. The room: the exit point of the ray from inside the box. Per axis, the distance to
-  // the wall the ray heads to, in plain loops that vectorise; then the nearest of the three.
-  const Vec3 to_hi = sc.room_max - view.eye, to_lo = sc.room_min - view.eye;
-  thread_local std::vector<float> wall_t;
-  wall_t.resize(3 * static_cast<size_t>(w));
-  for (int y = 0; y < h; ++y) {
-    const Vec3 r0 = rowRay(y);
-    for (int a = 0; a < 3; ++a) {
-      const float r = r0[a], dx = ray_dx[a], hi = to_hi[a], lo = to_lo[a];
-      float* t = wall_t.data() + static_cast<size_t>(a) * w;
-      for (int x = 0; x < w; ++x) {
-        const float d = r + static_cast<float>(x) * dx;
-        const float v = (d > 0 ? hi : lo) / d;
-        t[x] = v > 0 ? v : kInf;  // parallel to the walls (or the eye on one)
-      }
-    }
-    const float* t0 = wall_t.data();
-    const float* t1 = t0 + w;
-    const float* t2 = t1 + w;
-    float* zr = gb.z.data() + static_cast<size_t>(y) * w;
-    int32_t* fr = gb.tri.data() + static_cast<size_t>(y) * w;
-    int32_t* mr = gb.mesh.data() + static_cast<size_t>(y) * w;
-    const float r_x = r0.x(), r_y = r0.y(), r_z = r0.z(), dx_x = ray_dx.x(), dx_y = ray_dx.y(), dx_z = ray_dx.z();
-    for (int x = 0; x < w; ++x) {
-      const float fx = static_cast<float>(x);
-      // Face 2a + 1 is the wall at room_max[a], reached when the ray's component a is positive.
-      const int32_t f0 = r_x + fx * dx_x > 0 ? 1 : 0, f1 = r_y + fx * dx_y > 0 ? 3 : 2, f2 = r_z + fx * dx_z > 0 ? 5 : 4;
-      const float a0 = t0[x], a1 = t1[x], a2 = t2[x];
-      const float b01 = std::min(a0, a1);
-      const int32_t g01 = a1 < a0 ? f1 : f0;
-      zr[x] = std::min(b01, a2);
-      fr[x] = a2 < b01 ? f2 : g01;
-      mr[x] = -1;
-    }
-  }
-
-  // 2. The meshes, z-buffered.
-  std::vector<Vec3> cam;
-  for (size_t mi = 0; mi < sc.meshes.size(); ++mi) {
-    // w by value: were its address taken, the vectorised loops could not trust their bound.
-    rasterMesh(sc.meshes[mi], view, cam, [&, w](int x, int y, int t, const Fragment& f) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      if (f.z < gb.z[i]) {
-        const Vec3 b = f.barycentric();
-        gb.z[i] = f.z;
-        gb.tri[i] = t;
-        gb.mesh[i] = static_cast<int32_t>(mi);
-        gb.b1[i] = b.y();
-        gb.b2[i] = b.z();
-      }
-    });
-  }
-
-  // 3. Shading, ids and ideal depth. Per row: the surface of each pixel (normal, albedo,
-  // sun), then the lamp and the tone curve in a loop that vectorises.
+  gb.resize(static_cast<size_t>(view.w) * view.h);
+  traceRoom(sc, view, gb);
+  zBufferMeshes(sc, view, gb);
   SynthFrame out;
-  cv::Mat color(h, w, CV_8UC3);
-  cv::Mat depth(h, w, CV_32FC1);
-  out.bag_ids = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
-  const Lighting& L = spec_.lighting;
-  const Vec3 sun_dir = sc.shadow.dir;
-  // What is constant over a room face: its inward normal, material, texture axes and the
-  // ambient and sun terms.
-  struct RoomFace {
-    Vec3 n;
-    int material, u_axis, v_axis;
-    float ambient, ns, slope;
-  };
-  RoomFace faces[6];
-  for (int f = 0; f < 6; ++f) {
-    RoomFace& rf = faces[f];
-    const int a = f / 2;
-    rf.n = Vec3::Zero();
-    rf.n[a] = (f % 2) ? -1.0f : 1.0f;
-    rf.material = a == 1 ? ((f % 2) ? sc.ceiling_material : sc.floor_material) : sc.wall_material;
-    rf.u_axis = a == 0 ? 2 : 0;
-    rf.v_axis = a == 1 ? 2 : 1;
-    rf.ambient = L.ambient * (0.7f + 0.3f * rf.n.y());
-    rf.ns = -rf.n.dot(sun_dir);
-    rf.slope = rf.ns > 0 ? std::sqrt(std::max(0.0f, 1 - rf.ns * rf.ns)) / rf.ns : 0.0f;
-  }
-  constexpr int kFloor = 2;
-  // One row of surface attributes (structure of arrays for the vectorised pass).
-  enum Attr { kPx, kPy, kPz, kNx, kNy, kNz, kAlbR, kAlbG, kAlbB, kLight, kEmissive, kAttrs };
-  thread_local std::vector<float> attr;
-  attr.resize(static_cast<size_t>(kAttrs) * w);
-  float* A[kAttrs];
-  for (int k = 0; k < kAttrs; ++k) A[k] = attr.data() + static_cast<size_t>(k) * w;
-  thread_local std::vector<int32_t> lut_index;
-  lut_index.resize(3 * static_cast<size_t>(w));
-  const bool sun_on = L.sun > 0;
-  for (int y = 0; y < h; ++y) {
-    float* drow = depth.ptr<float>(y);
-    uint8_t* brow = out.bag_ids.ptr<uint8_t>(y);
-    const Vec3 r0 = rowRay(y);
-    const size_t row = static_cast<size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const size_t i = row + x;
-      const float z = gb.z[i];
-      drow[x] = std::isfinite(z) ? z : 0.0f;
-      const Vec3 P = view.eye + z * (r0 + static_cast<float>(x) * ray_dx);
-      const int mesh = gb.mesh[i];
-      Vec3 n;
-      Vec2 uv;
-      int mat;
-      float ambient, ns, slope;
-      if (mesh < 0) {
-        const RoomFace& rf = faces[gb.tri[i]];
-        n = rf.n;
-        uv = Vec2(P[rf.u_axis], P[rf.v_axis]);
-        mat = rf.material;
-        ambient = rf.ambient;
-        ns = rf.ns;
-        slope = rf.slope;
-      } else {
-        const Mesh& m = sc.meshes[mesh];
-        const auto& t = m.tri[gb.tri[i]];
-        const float b1 = gb.b1[i], b2 = gb.b2[i], b0 = 1.0f - b1 - b2;
-        n = b0 * m.nrm[t[0]] + b1 * m.nrm[t[1]] + b2 * m.nrm[t[2]];
-        n *= 1.0f / n.norm();
-        uv = b0 * m.uv[t[0]] + b1 * m.uv[t[1]] + b2 * m.uv[t[2]];
-        if (m.double_sided && n.dot(view.eye - P) < 0) n = -n;
-        mat = m.material;
-        brow[x] = static_cast<uint8_t>(m.bag);
-        ambient = L.ambient * (0.7f + 0.3f * n.y());
-        ns = -n.dot(sun_dir);
-        slope = ns > 0 ? std::sqrt(std::max(0.0f, 1 - ns * ns)) / ns : 0.0f;
-      }
-      const Material& M = sc.materials[mat];
-      Vec3 albedo = M.colour;
-      if (M.texture >= 0) albedo = albedo.cwiseProduct(sc.textures[M.texture].sample(uv.x() * M.uv_scale.x(), uv.y() * M.uv_scale.y()));
-      float light = ambient;
-      if (ns > 0 && sun_on && !M.emissive) {
-        const float vis = (mesh < 0 && gb.tri[i] == kFloor) ? sc.floor_light.visibility(P.x(), P.z())
-                                                            : sc.shadow.visibility(P + 0.01f * n, slope);
-        light += L.sun * ns * vis;
-      }
-      A[kPx][x] = P.x();
-      A[kPy][x] = P.y();
-      A[kPz][x] = P.z();
-      A[kNx][x] = n.x();
-      A[kNy][x] = n.y();
-      A[kNz][x] = n.z();
-      A[kAlbR][x] = albedo.x();
-      A[kAlbG][x] = albedo.y();
-      A[kAlbB][x] = albedo.z();
-      A[kLight][x] = light;
-      A[kEmissive][x] = M.emissive ? 1.0f : 0.0f;
-    }
-    // The lamp (Lambert, soft inverse-square fall-off 1 + d^2 / 9) and the exposure;
-    // emissive surfaces show their colour as radiance.
-    const float lx = sc.lamp_pos.x(), ly = sc.lamp_pos.y(), lz = sc.lamp_pos.z();
-    const float lamp_power = L.lamp, exposure = L.exposure;
-    int32_t* li = lut_index.data();
-    for (int x = 0; x < w; ++x) {
-      const float tx = lx - A[kPx][x], ty = ly - A[kPy][x], tz = lz - A[kPz][x];
-      const float facing = A[kNx][x] * tx + A[kNy][x] * ty + A[kNz][x] * tz;
-      const float d2 = tx * tx + ty * ty + tz * tz;
-      const float lamp = lamp_power * std::max(facing, 0.0f) / (std::sqrt(d2) * (1.0f + d2 / 9.0f));
-      const float e = A[kEmissive][x];  // 0 or 1
-      const float gain = e + (1.0f - e) * ((A[kLight][x] + lamp) * exposure);
-      li[3 * x + 0] = static_cast<int32_t>(std::min(std::max(A[kAlbR][x] * gain, 0.0f), 1.0f) * 4096.0f);
-      li[3 * x + 1] = static_cast<int32_t>(std::min(std::max(A[kAlbG][x] * gain, 0.0f), 1.0f) * 4096.0f);
-      li[3 * x + 2] = static_cast<int32_t>(std::min(std::max(A[kAlbB][x] * gain, 0.0f), 1.0f) * 4096.0f);
-    }
-    uint8_t* crow = color.ptr<uint8_t>(y);
-    for (int k = 0; k < 3 * w; ++k) crow[k] = kSrgbLut[li[k]];
-  }
-
-  // 4. Labels: the box of each bag's visible pixels.
-  std::vector<int> count(sc.bag_count + 1, 0);
-  std::vector<cv::Point> lo_pt(sc.bag_count + 1, cv::Point(w, h)), hi_pt(sc.bag_count + 1, cv::Point(-1, -1));
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* brow = out.bag_ids.ptr<uint8_t>(y);
-    for (int x = 0; x < w; ++x) {
-      const int b = brow[x];
-      if (!b) continue;
-      ++count[b];
-      lo_pt[b].x = std::min(lo_pt[b].x, x);
-      lo_pt[b].y = std::min(lo_pt[b].y, y);
-      hi_pt[b].x = std::max(hi_pt[b].x, x);
-      hi_pt[b].y = std::max(hi_pt[b].y, y);
-    }
-  }
-  for (int b = 1; b <= sc.bag_count; ++b)
-    if (count[b] >= spec_.min_visible_pixels)
-      out.labels.push_back({cv::Rect(lo_pt[b], hi_pt[b] + cv::Point(1, 1)), "backpack"});
-
-  // 5. The sensor.
+  cv::Mat color, depth;
+  render::shade(sc, spec_.lighting, view, gb, color, depth, out.bag_ids);
+  out.labels = bagBoxes(out.bag_ids, sc.bag_count, spec_.min_visible_pixels);
+  // Pass 5, the sensor.
   const uint64_t frame_seed = mixSeed(seed_, static_cast<uint64_t>(index));
   KinectNoiseModel noise(spec_.noise);
   out.frame.depth = noise.applyDepth(depth, frame_seed);
@@ -466,6 +335,7 @@ SynthFrame SequenceGenerator::render(int index) const {
   out.frame.source = "synth:" + spec_.name;
   return out;
 }
+
 
 void cameraPose(const SequenceSpec& spec, uint64_t seed, int index, Mat3& r_wc, Vec3& t_wc) {
   const CameraPath& cp = spec.camera;

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Cross-validation of whitened-hog training options on the train side of config/composite.yaml,
+# by photo and by background, so that options are chosen without the unseen split:
+# fold k of 5 holds out the train photos 2k and 2k+1 (in instances.csv order) and every 5th
+# train background from the k-th; the unseen photos and backgrounds are in no fold.
+# Per fold: rgbd-composite seeds 11 (templates) and CALIB_SEEDS (calibration) on the fold's
+# fitting side, seed 1 on its held-out side; rgbd-train-detector with the given options; then
+# its --evaluate on the held-out side. Prints the pooled found / false-positive figures.
+# Usage: scripts/detector-cross-validation.sh OUT_DIR "21 22" [rgbd-train-detector options...]
+# e.g.   scripts/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
+# Needs a build (build/bin) and the shared data; ~2 min a fold on 2 cores.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin=${RGBD_BUILD_DIR:-$here/build}/bin
+[[ $# -ge 2 ]] || { sed -n '2,12p' "$0"; exit 2; }
+out=$1 seeds=$2
+shift 2
+data=${RGBD_DATA_DIR:-$here/../shared/data}
+[[ -f $data/backpacks/instances.csv ]] || { echo "detector-cross-validation: no real data in $data" >&2; exit 1; }
+mkdir -p "$out"
+# The fold configs, from the split's own lists.
+"$bin/rgbd-composite" --split train --list --data-dir "$data" > "$out/train.list"
+python3 - "$here/config/composite.yaml" "$out" "$data" <<'PY'
+import re, sys
+cfg, out, data = sys.argv[1], sys.argv[2], sys.argv[3]
+text = open(cfg).read()
+unseen_photos = re.findall(r'^    - (\S+)', text[text.index('unseen_photos:'):text.index('tiny:')], re.M)
+bg = text[text.index('backgrounds:'):]
+train = [t.split('#')[0].strip() for t in re.findall(r'^    - (.*)$', bg[bg.index('train:'):bg.index('unseen:')], re.M)]
+instances = open(out + '/train.list').read().split('instances:')[1].split('\n')[0].split()
+photos = []
+for i in instances:
+    p = i.rsplit('_', 1)[0]
+    if p not in photos: photos.append(p)
+for k in range(5):
+    y = 'data_dir: %s\nbackpacks:\n  instances: backpacks/instances.csv\n  unseen_photos:\n' % data
+    y += ''.join('    - %s\n' % p for p in photos[2 * k:2 * k + 2])
+    y += '  excluded_photos:\n' + ''.join('    - %s\n' % p for p in unseen_photos)
+    y += 'tiny:\n  boxes: backpacks-32px/boxes.csv\n  unseen_modulus: 5\nbackgrounds:\n  train:\n'
+    y += ''.join('    - %s\n' % b for i, b in enumerate(train) if i % 5 != k) + '  unseen:\n'
+    y += ''.join('    - %s\n' % b for i, b in enumerate(train) if i % 5 == k)
+    open('%s/fold%d.yaml' % (out, k), 'w').write(y)
+PY
+cfg="--filter-config $here/config/cloud-filter.yaml --segmenter-config $here/config/segmenter.yaml"
+for k in 0 1 2 3 4; do
+  f=$out/fold$k
+  calib=()
+  for s in 11 $seeds; do
+    [[ -d $f-fit-$s ]] || "$bin/rgbd-composite" --split train --config $f.yaml --seed $s --out $f-fit-$s > /dev/null
+    [[ $s == 11 ]] || calib+=("$f-fit-$s")
+  done
+  [[ -d $f-heldout ]] || "$bin/rgbd-composite" --split unseen --config $f.yaml --seed 1 --out $f-heldout > /dev/null
+  "$bin/rgbd-train-detector" --out $f.json --split-config $f.yaml --real-templates $f-fit-11 --real-calib "${calib[@]}" \
+    --real-frame-weight 3 $cfg "$@" > $f.log 2>&1
+  "$bin/rgbd-train-detector" --evaluate $f.json $cfg $f-heldout/* > $f.eval 2>&1
+  grep '^| all' $f.eval | sed "s/^/fold $k /"
+done
+cat "$out"/fold?.eval | awk -F'|' '$2 !~ /all|sequence|---/ && NF > 5 { l += $3; f += $3 * $4; b += $5; fp += $5 * $6 }
+  END { printf "pooled: found %.3f of %d frames with a backpack, %.3f false positives per frame without (%d)\n", f / l, l, fp / b, b }'

@@ -115,18 +115,15 @@ TEST_P(ConfigDefaults, ProgramDefaultsAreTheYaml) {
   }
 }
 
-// Not checked, and why (issue #17 lists the first; the others are outside this change's files):
-// - hog-detector methods: DetectorOptions (options.hpp) lists all five methods, the YAML two;
-//   the node ships with the YAML's ("the method list is written three ways").
-// - segmenter normal_reference_depth: SegmenterParams says 0 (fixed angle), the YAML 2.0.
+// Not checked, and why:
 // - flags print no default (hog-detector size_prior, rgbd-viewer display); their YAML
 //   values are the code's defaults (read by hand). rgbd-synth captures no option's default,
 //   so it has no case here; its four keys equal main.cpp's values (read by hand).
 INSTANTIATE_TEST_SUITE_P(Programs, ConfigDefaults,
                          ::testing::Values(Case{"kinect-capture", "kinect-capture", {}},
                                            Case{"cloud-filter", "cloud-filter", {}},
-                                           Case{"segmenter", "segmenter", {"normal_reference_depth"}},
-                                           Case{"hog-detector", "hog-detector", {"methods", "size_prior"}},
+                                           Case{"segmenter", "segmenter", {}},
+                                           Case{"hog-detector", "hog-detector", {"size_prior"}},
                                            Case{"rgbd-viewer", "viewer", {"display"}}),
                          [](const auto& info) {
                            std::string name = info.param.program;

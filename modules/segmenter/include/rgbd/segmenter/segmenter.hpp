@@ -28,7 +28,7 @@ struct SegmenterParams {
   double normal_dot_threshold = 0.985; ///< minimum dot product of the two unit normals (0.985 ~ 10 degrees)
   /// fast mode: metres beyond which the normals' angle tolerance grows in proportion to depth (the
   /// normal noise of a Kinect grows with z even over depth-adaptive windows); 0 = a fixed tolerance.
-  double normal_reference_depth = 0.0;
+  double normal_reference_depth = 2.0;
   double lab_threshold = 40.0;         ///< maximum CIE76 Lab distance (Delta E) between neighbours
   int min_points = 100;                ///< cloud points; smaller components are dropped
   int max_points = 0;                  ///< cloud points; larger components are dropped (0 = no limit)

@@ -19,3 +19,9 @@ target_compile_definitions(rgbd_core PRIVATE RGBD_SOURCE_CONFIG_DIR="${CMAKE_SOU
 # rgbd_node: the LCM skeleton of every module's main.cpp.
 add_library(rgbd_node src/lcm_node.cpp)
 target_link_libraries(rgbd_node PUBLIC rgbd_core PkgConfig::LCM spdlog::spdlog Threads::Threads)
+
+# rgbd_cloud_codec: FilteredCloud (PCL points) and its point_cloud_t codec, apart from
+# rgbd_core so that only the stages that handle clouds need PCL.
+find_package(PCL 1.13 REQUIRED COMPONENTS common)
+add_library(rgbd_cloud_codec src/cloud_codec.cpp)
+target_link_libraries(rgbd_cloud_codec PUBLIC rgbd_core ${PCL_LIBRARIES})

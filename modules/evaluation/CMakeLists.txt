@@ -1,12 +1,9 @@
 # evaluation: the report's Table 1 (section 4) and its reports, offline.
-# rgbd-eval runs the segmenter and the detector libraries in one process, so this
-# module needs both in the build.
-if(RGBD_MODULES AND NOT "segmenter" IN_LIST RGBD_MODULES)
-  message(STATUS "evaluation: skipped (needs the segmenter module)")
-  return()
-endif()
-if(RGBD_MODULES AND NOT "hog-detector" IN_LIST RGBD_MODULES)
-  message(STATUS "evaluation: skipped (needs the hog-detector module)")
+# rgbd-eval runs the offline pipeline (filter + segment) and the detector library in one
+# process, so this module needs both in the build.
+rgbd_modules_configured(have_parts ${RGBD_PIPELINE_MODULES} hog-detector)
+if(NOT have_parts)
+  message(STATUS "evaluation: skipped (needs the ${RGBD_PIPELINE_MODULES} and hog-detector modules)")
   return()
 endif()
 
@@ -15,4 +12,4 @@ target_include_directories(rgbd_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(rgbd_evaluation PUBLIC rgbd_core rgbd_hog_detector nlohmann_json::nlohmann_json)
 
 add_executable(rgbd-eval tools/rgbd_eval.cpp)
-target_link_libraries(rgbd-eval PRIVATE rgbd_evaluation rgbd_hog_detector rgbd_segmenter spdlog::spdlog)
+target_link_libraries(rgbd-eval PRIVATE rgbd_evaluation rgbd_hog_detector rgbd_pipeline spdlog::spdlog)

@@ -33,16 +33,17 @@ if(RGBD_BUILD_BENCHMARKS)
 endif()
 
 # rgbd-train-detector learns the whitened-hog model from generated scenes (synth) and real
-# composites (composite: the split) segmented by the segmenter library: it needs those modules.
-if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGBD_MODULES AND "composite" IN_LIST RGBD_MODULES))
-  # The trainer as a library (training/): it composes the detector, the segmenter and synth.
+# composites (composite: the split) segmented by the offline pipeline: it needs those modules.
+rgbd_modules_configured(have_training_parts ${RGBD_PIPELINE_MODULES} synth composite)
+if(have_training_parts)
+  # The trainer as a library (training/): it composes the detector, the pipeline and synth.
   add_library(rgbd_detector_training
     training/src/combiner_fit.cpp
     training/src/forest_fit.cpp
     training/src/trainer.cpp
     training/src/sources.cpp)
   target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/training/include)
-  target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_segmenter PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
+  target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_pipeline PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
   add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp tools/train_evaluate.cpp)
   target_link_libraries(rgbd-train-detector PRIVATE rgbd_detector_training rgbd_synth spdlog::spdlog)
   # The default model, trained by the build: from the project's own generated scenes (template
@@ -92,5 +93,5 @@ if(NOT RGBD_MODULES OR ("segmenter" IN_LIST RGBD_MODULES AND "synth" IN_LIST RGB
     COMMENT "Training the default whitened-hog model ${default_model}")
   add_custom_target(default-model ALL DEPENDS ${default_model})
 else()
-  message(STATUS "hog-detector: rgbd-train-detector and the default model skipped (need the segmenter and synth modules)")
+  message(STATUS "hog-detector: rgbd-train-detector and the default model skipped (need the ${RGBD_PIPELINE_MODULES}, synth and composite modules)")
 endif()

@@ -1,4 +1,4 @@
-# Table 1 and rgbd-eval (the evaluation module builds only with the segmenter and hog-detector).
+# Table 1 and rgbd-eval (the evaluation module builds only with the pipeline and hog-detector).
 if(NOT TARGET rgbd_evaluation)
   return()
 endif()
@@ -11,7 +11,7 @@ target_include_directories(evaluation_test PRIVATE ${CMAKE_SOURCE_DIR}/test/dete
 # The offline run against the processes over LCM (udpm in a private network namespace).
 rgbd_add_test(NAME evaluation_pipeline_test
   SOURCES pipeline_equivalence_test.cpp
-  LIBS rgbd_evaluation rgbd_segmenter PkgConfig::LCM yaml-cpp
+  LIBS rgbd_evaluation rgbd_pipeline PkgConfig::LCM yaml-cpp
   LABELS integration
   TIMEOUT 180)
 foreach(p rgbd-synth kinect-capture cloud-filter segmenter hog-detector)

@@ -21,7 +21,7 @@
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/options.hpp"
 #include "rgbd/message_validation.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "test_support.hpp"
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <limits>
 
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/frame_io.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "synthetic_scene.hpp"
 #include "test_support.hpp"
 

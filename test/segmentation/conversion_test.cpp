@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
+#include "rgbd/cloud_codec.hpp"
 #include "rgbd/message_validation.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/point_cloud_t.hpp"
 #include "rgbd/segment_list_t.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "synthetic_scene.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <map>
 
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "synthetic_scene.hpp"
 
 namespace {

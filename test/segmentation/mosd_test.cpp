@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/frame_io.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "test_support.hpp"
 

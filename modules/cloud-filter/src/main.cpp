@@ -5,8 +5,8 @@
 #include <iostream>
 #include <map>
 
+#include "rgbd/cloud_codec.hpp"
 #include "rgbd/cloud_filter/cloud_filter.hpp"
-#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/frame_t.hpp"
 #include "rgbd/lcm_node.hpp"

@@ -20,7 +20,7 @@
 #include "rgbd/evaluation/table1.hpp"
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/options.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/sequence_folder.hpp"
 
 namespace fs = std::filesystem;

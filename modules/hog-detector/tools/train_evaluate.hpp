@@ -2,7 +2,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 
 /// rgbd-train-detector --evaluate (train_evaluate.cpp); returns the exit code.
 int evaluate(const std::string& model_path, const std::string& terms, double threshold,

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/frame_io.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
+#include "rgbd/cloud_codec.hpp"
 #include "rgbd/config.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/point_cloud_t.hpp"

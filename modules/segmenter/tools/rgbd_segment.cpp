@@ -10,8 +10,8 @@
 #include "rgbd/config.hpp"
 #include "rgbd/frame_t.hpp"
 #include "rgbd/message_validation.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/frame_io.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "rgbd/sequence_folder.hpp"
 
 namespace fs = std::filesystem;

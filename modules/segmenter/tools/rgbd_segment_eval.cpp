@@ -11,8 +11,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rgbd/config.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/frame_io.hpp"
-#include "rgbd/segmenter/frame_segmenter.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 

@@ -6,13 +6,9 @@
 //    from grid neighbours: a whole frame in about a millisecond.
 //  - paper: the report's literal path, back-projection, PCL VoxelGrid and PCL
 //    MovingLeastSquares (which also gives the normals); unorganized, ~1 s/frame.
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
-#include <cstdint>
 #include <string>
 
-#include "rgbd/camera_model.hpp"
+#include "rgbd/cloud_codec.hpp"  // FilteredCloud, Cloud, CloudPoint
 #include "rgbd/frame_codec.hpp"
 
 namespace CLI {
@@ -20,24 +16,6 @@ class App;
 }
 
 namespace rgbd {
-
-using CloudPoint = pcl::PointXYZRGBNormal;
-using Cloud = pcl::PointCloud<CloudPoint>;
-
-/// A filtered cloud and where it came from. Organized when grid_step >= 1:
-/// point (c, r) is frame pixel (c * grid_step, r * grid_step), invalid points
-/// are NaN. Unorganized (grid_step == 0): every point is finite.
-struct FilteredCloud {
-  Cloud::Ptr cloud{new Cloud};
-  CameraModel camera;      ///< the source frame's intrinsics (full grid)
-  int grid_step = 0;       ///< frame pixels per grid pixel; 0 = unorganized
-  int frame_width = 0;
-  int frame_height = 0;
-  int64_t utime = 0;
-  int64_t seq = 0;
-  bool paper_mode = false;  ///< made by the paper path
-  bool organized() const { return grid_step > 0; }
-};
 
 /// Defaults: those of config/cloud-filter.yaml (test/common/config_defaults_test.cpp holds them equal).
 struct CloudFilterParams {

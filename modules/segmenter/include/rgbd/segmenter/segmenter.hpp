@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd/cloud_filter/cloud_filter.hpp"
+#include "rgbd/cloud_codec.hpp"  // FilteredCloud
 #include "rgbd/segmentation.hpp"
 
 namespace CLI {

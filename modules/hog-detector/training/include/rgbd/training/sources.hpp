@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/training/trainer.hpp"
 
 namespace rgbd::training {

@@ -1,7 +1,7 @@
 #pragma once
 // The whole offline pipeline for one frame: cloud-filter then segmenter, as
-// the nodes run it over LCM, without LCM. Used by rgbd-segment and by the
-// detector's offline evaluation; keep the names and signatures stable.
+// the nodes run it over LCM, without LCM. Used by rgbd-eval, the trainer,
+// rgbd-segment, rgbd-segment-eval, segment-bench and the tests.
 #include <string>
 
 #include "rgbd/cloud_filter/cloud_filter.hpp"

@@ -1,10 +1,35 @@
 #pragma once
-// rgbd::point_cloud_t (structure of arrays) <-> FilteredCloud (PCL points).
-#include "rgbd/cloud_filter/cloud_filter.hpp"
+// A filtered point cloud (PCL points, what cloud-filter makes and the segmenter
+// reads) and its encoding to and from the rgbd::point_cloud_t message
+// (structure of arrays).
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstdint>
+
+#include "rgbd/camera_model.hpp"
 
 namespace rgbd {
 
 struct point_cloud_t;
+
+using CloudPoint = pcl::PointXYZRGBNormal;
+using Cloud = pcl::PointCloud<CloudPoint>;
+
+/// A filtered cloud and where it came from. Organized when grid_step >= 1:
+/// point (c, r) is frame pixel (c * grid_step, r * grid_step), invalid points
+/// are NaN. Unorganized (grid_step == 0): every point is finite.
+struct FilteredCloud {
+  Cloud::Ptr cloud{new Cloud};
+  CameraModel camera;      ///< the source frame's intrinsics (full grid)
+  int grid_step = 0;       ///< frame pixels per grid pixel; 0 = unorganized
+  int frame_width = 0;
+  int frame_height = 0;
+  int64_t utime = 0;
+  int64_t seq = 0;
+  bool paper_mode = false;  ///< made by the paper path
+  bool organized() const { return grid_step > 0; }
+};
 
 /// How toMessage stores the points (point_cloud_t::ENCODING_*).
 enum class CloudEncoding {

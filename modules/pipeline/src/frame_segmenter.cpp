@@ -1,4 +1,4 @@
-#include "rgbd/segmenter/frame_segmenter.hpp"
+#include "rgbd/pipeline/frame_segmenter.hpp"
 
 #include <CLI/CLI.hpp>
 #include <filesystem>

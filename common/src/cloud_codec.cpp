@@ -1,9 +1,10 @@
-#include "rgbd/cloud_filter/point_cloud_conversion.hpp"
+#include "rgbd/cloud_codec.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "rgbd/point_cloud_t.hpp"
 

@@ -3,7 +3,7 @@
 # process, so this module needs both in the build.
 rgbd_modules_configured(have_parts ${RGBD_PIPELINE_MODULES} hog-detector)
 if(NOT have_parts)
-  message(STATUS "evaluation: skipped (needs the ${RGBD_PIPELINE_MODULES} and hog-detector modules)")
+  message(STATUS "evaluation: skipped (needs the pipeline, cloud-filter, segmenter and hog-detector modules)")
   return()
 endif()
 

@@ -16,16 +16,18 @@ struct point_cloud_t;
 using CloudPoint = pcl::PointXYZRGBNormal;
 using Cloud = pcl::PointCloud<CloudPoint>;
 
-/// A filtered cloud and where it came from. Organized when grid_step >= 1:
-/// point (c, r) is frame pixel (c * grid_step, r * grid_step), invalid points
-/// are NaN. Unorganized (grid_step == 0): every point is finite.
+/// A filtered cloud and where it came from: points in metres in the camera frame
+/// (x right, y down, z forward), unit normals toward the camera (NaN where unknown).
+/// Organized when grid_step >= 1: point (c, r) is frame pixel (c * grid_step,
+/// r * grid_step), invalid points are NaN. Unorganized (grid_step == 0): every
+/// point is finite.
 struct FilteredCloud {
   Cloud::Ptr cloud{new Cloud};
   CameraModel camera;      ///< the source frame's intrinsics (full grid)
   int grid_step = 0;       ///< frame pixels per grid pixel; 0 = unorganized
-  int frame_width = 0;
+  int frame_width = 0;     ///< source frame pixels
   int frame_height = 0;
-  int64_t utime = 0;
+  int64_t utime = 0;       ///< the source frame's capture time, microseconds since the Unix epoch
   int64_t seq = 0;
   bool paper_mode = false;  ///< made by the paper path
   bool organized() const { return grid_step > 0; }

@@ -51,15 +51,12 @@ class FrameSegmenter {
   /// by label_step (see fullResolutionLabels()).
   Segmentation compute(const RgbdFrame& frame);
 
-  /// The filtered cloud of the last compute().
-  const FilteredCloud& lastCloud() const { return cloud_; }
-  const CloudFilter& filter() const { return filter_; }
   Segmenter& segmenter() { return segmenter_; }
 
  private:
   CloudFilter filter_;
   Segmenter segmenter_;
-  FilteredCloud cloud_;
+  FilteredCloud cloud_;  ///< kept between frames: its buffers are reused
 };
 
 }  // namespace rgbd

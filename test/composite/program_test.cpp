@@ -7,6 +7,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "rgbd/composite/cutout.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "test_support.hpp"
 
@@ -99,4 +100,32 @@ TEST(Program, BadInputsGiveOneLineAndExit1) {
   if (rgbd::test::sharedDataDir().empty()) return;
   SmallConfig missing("[mosd/test999.pcd]");
   oneLineFailure(bin() + " --config " + missing.yaml.string() + out, "test999");
+}
+
+// instances.csv rows (the composites' and the trainer's one reader): paths against the file's
+// folder, the box with its max corner exclusive, and one line naming the file and line on a bad row.
+TEST(Instances, RowsAndTheirErrors) {
+  rgbd::test::TempDir dir;
+  std::ofstream(dir.str() + "/instances.csv") << "image,mask,x_min,y_min,x_max,y_max,mask_pixels\n"
+                                              << "images/a.jpg,masks/a_1.png,10,20,40,80,5\n\n"
+                                              << "images/b.jpg,masks/b_2.png,1,2,3,4,5\n";
+  const auto rows = rgbd::composite::readInstances(dir.str() + "/instances.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].image, dir.str() + "/images/a.jpg");
+  EXPECT_EQ(rows[0].mask, dir.str() + "/masks/a_1.png");
+  EXPECT_EQ(rows[0].box, cv::Rect(10, 20, 30, 60));
+  EXPECT_EQ(rgbd::composite::photoStem(rows[1].image), "b");
+  auto errorOf = [&](const std::string& text) {
+    std::ofstream(dir.str() + "/bad.csv") << "image,mask,x_min,y_min,x_max,y_max\n" << text;
+    try {
+      rgbd::composite::readInstances(dir.str() + "/bad.csv");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(errorOf("images/a.jpg,masks/a.png,1,2\n").find("bad.csv:2: expected image,mask"), std::string::npos);
+  EXPECT_NE(errorOf("images/a.jpg,masks/a.png,1,two,3,4\n").find("'two' is not a number"), std::string::npos);
+  EXPECT_NE(errorOf("images/a.jpg,masks/a.png,1,2x,3,4\n").find("'2x' is not a number"), std::string::npos);
+  EXPECT_THROW(rgbd::composite::readInstances(dir.str() + "/missing.csv"), std::runtime_error);
 }

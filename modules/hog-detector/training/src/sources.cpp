@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rgbd/composite/cutout.hpp"
 #include "rgbd/composite/split.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "rgbd/synth/generator.hpp"
@@ -142,15 +143,13 @@ int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, cons
 }
 
 std::vector<PhotoBox> readInstanceBoxes(const std::string& csv, const std::function<bool(const std::string&)>& keep) {
-  const std::filesystem::path dir = std::filesystem::path(csv).parent_path();
   std::vector<PhotoBox> out;
-  for (const auto& f : readCsv(csv, 6)) {
-    if (!keep(std::filesystem::path(f[0]).filename().string())) continue;
+  for (const composite::InstanceRow& r : composite::readInstances(csv)) {
+    if (!keep(std::filesystem::path(r.image).filename().string())) continue;
     PhotoBox p;
-    p.image = (dir / f[0]).string();
-    p.mask = (dir / f[1]).string();
-    const int x0 = toInt(f[2], csv), y0 = toInt(f[3], csv), x1 = toInt(f[4], csv), y1 = toInt(f[5], csv);
-    p.box = cv::Rect(x0, y0, x1 - x0, y1 - y0);
+    p.image = r.image;
+    p.mask = r.mask;
+    p.box = r.box;
     out.push_back(p);
   }
   return out;

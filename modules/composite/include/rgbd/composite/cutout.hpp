@@ -18,6 +18,17 @@ struct BackpackCutout {
 /// The photo's file stem of an instances.csv image path ("images/x.jpg" -> "x").
 std::string photoStem(const std::string& path);
 
+/// One row of instances.csv: the photo and mask paths resolved against the file's folder, and
+/// the box x_min, y_min, x_max, y_max (pixels, max exclusive).
+struct InstanceRow {
+  std::string image, mask;
+  cv::Rect box;
+};
+
+/// Every row of instances.csv (after its header). Throws std::runtime_error with a one-line
+/// reason naming the file (and the line) when it cannot be read or a row is short or not numbers.
+std::vector<InstanceRow> readInstances(const std::string& instances_csv);
+
 /// Reads instances.csv (paths relative to its folder) and keeps the instances whose photo is
 /// (unseen = true) or is not (unseen = false) in unseen_photos. Throws std::runtime_error with
 /// a one-line reason naming the file when the csv, an image or a mask cannot be read or is empty.

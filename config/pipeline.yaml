@@ -28,7 +28,7 @@ modules:
     command: [cloud-filter]            # --mode paper for the report's VoxelGrid + MLS
   - name: kinect-capture
     # The generated 13-sequence suite (20 frames each), looped, at the sensor's 30 Hz. It is
-    # rendered once at start (~3 s, ~400 MB) and replayed from memory, so that capture costs
+    # rendered once at start (5 s, ~470 MB) and replayed from memory, so that capture costs
     # what a sensor's driver costs (decoded frames; encoding stays per frame), not the renderer's
     # ~11 ms a frame. For a sensor:
     # [kinect-capture, --source, "openni2:"] or "freenect:0"; a recording: --source rec.oni

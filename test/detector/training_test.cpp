@@ -110,10 +110,11 @@ TEST(Training, ForestHeldOutPredictionsDoNotSeeTheScene) {
       frames.push_back({true, true, scene});
       t::SegmentSample s = sample(frame, 1.0, scene % 2 == 0);
       s.shape_features = {0.1 * scene, 0.2 * scene, 0.3 * scene, 0.05 * scene};
-      s.depth = 1.0 + scene;
-      s.radius = 0.1 + 0.01 * scene;
-      s.num_points = 100 + 10 * scene;
-      s.box = cv::Rect(0, 0, 10 + scene, 20);
+      s.segment.shape = s.shape_features;
+      s.segment.depth_m = 1.0 + scene;
+      s.segment.radius_m = 0.1 + 0.01 * scene;
+      s.segment.points = 100 + 10 * scene;
+      s.segment.aspect = (10.0 + scene) / 20.0;
       samples.push_back(s);
     }
   t::ForestFitOptions o;

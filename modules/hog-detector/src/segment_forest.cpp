@@ -44,8 +44,13 @@ SegmentForest SegmentForest::train(const cv::Mat& x, const cv::Mat& y, const cv:
   f.trees_->setActiveVarCount(0);  // sqrt(inputs) candidates a split
   f.trees_->setCalculateVarImportance(false);
   f.trees_->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, options.trees, 0));
-  cv::theRNG().state = 0x5eed;  // RTrees draws its bootstrap samples from the thread's RNG
-  if (!f.trees_->train(data)) throw std::runtime_error("SegmentForest::train: OpenCV's RTrees did not train");
+  // RTrees draws its bootstrap samples from the thread's RNG: seeded for a deterministic forest,
+  // and given back as it was.
+  const uint64_t caller_state = cv::theRNG().state;
+  cv::theRNG().state = 0x5eed;
+  const bool trained = f.trees_->train(data);
+  cv::theRNG().state = caller_state;
+  if (!trained) throw std::runtime_error("SegmentForest::train: OpenCV's RTrees did not train");
   f.inputs_ = x.cols;
   return f;
 }

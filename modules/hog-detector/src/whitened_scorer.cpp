@@ -149,6 +149,7 @@ std::vector<std::vector<int>> Scorer::colourHistograms(const cv::Mat& color, con
 
 std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation& segmentation) const {
   std::vector<SegmentScore> out;
+  std::vector<const Segment*> scored;  // out[i]'s segment
   const cv::Rect frame(0, 0, color.cols, color.rows);
   std::vector<std::vector<int>> hist;
   if (terms_ & kColourTerm) hist = colourHistograms(color, segmentation);
@@ -180,6 +181,7 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
       s.colour = n > 0 ? static_cast<float>(sum / n) : 0.0f;
     }
     out.push_back(s);
+    scored.push_back(&seg);
   }
   // The frame context needs every segment's z first.
   std::vector<cv::Rect> boxes;
@@ -192,10 +194,7 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
     if (combiner_.forest.empty()) {
       s.logit = combiner_.logit(s.hog, s.shape, s.colour, s.margin);
     } else {
-      const Segment* seg = nullptr;
-      for (const Segment& c : segmentation.segments)
-        if (c.id == s.segment_id) seg = &c;
-      s.logit = forestLogit(combiner_.forest.predict(forestInput(terms_, describe(s, *seg))));
+      s.logit = forestLogit(combiner_.forest.predict(forestInput(terms_, describe(s, *scored[i]))));
     }
     s.probability = static_cast<float>(1.0 / (1.0 + std::exp(-s.logit)));
   }

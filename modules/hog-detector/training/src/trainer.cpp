@@ -191,10 +191,7 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     smp.negative = !centreInside(sg.bbox, labels) && best_iou < 0.1;
     smp.shape_features = w::shapeFeatures(sg);
     smp.hist = hists[k];
-    smp.num_points = sg.num_points;
-    smp.depth = sg.centroid.z();
-    smp.radius = sg.radius;
-    smp.mean_lab = sg.mean_lab;
+    smp.segment = w::describe(s, sg);
     samples_.push_back(std::move(smp));
   }
 }
@@ -218,8 +215,8 @@ void Trainer::writeSamples(const std::string& path) const {
     std::fprintf(f, "%d,%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f,%.4f,%.2f,%.2f,%.2f,", s.frame,
                  frames_[s.frame].real ? 1 : 0, frames_[s.frame].labelled ? 1 : 0, s.positive, s.negative,
                  s.window_in_label, s.hog, s.margin, s.shape_features[0], s.shape_features[1], s.shape_features[2],
-                 s.shape_features[3], s.box.x, s.box.y, s.box.width, s.box.height, s.num_points, s.depth, s.radius,
-                 s.mean_lab[0], s.mean_lab[1], s.mean_lab[2]);
+                 s.shape_features[3], s.box.x, s.box.y, s.box.width, s.box.height, s.segment.points, s.segment.depth_m,
+                 s.segment.radius_m, s.segment.lab[0], s.segment.lab[1], s.segment.lab[2]);
     for (int b = 0; b < w::kColourBins; ++b) std::fprintf(f, b ? " %d" : "%d", s.hist[b]);
     std::fprintf(f, "\n");
   }

@@ -21,10 +21,9 @@ struct SegmentSample {
   double hog = 0, shape = 0, colour = 0, margin = 0;
   std::array<double, 4> shape_features{};
   std::vector<int> hist;
-  // The segment itself (writeSamples; for studying new terms).
-  int num_points = 0;
-  double depth = 0, radius = 0;
-  cv::Vec3f mean_lab{0, 0, 0};
+  /// What the forest combiner sees of the segment (whitened::describe at calibration; its z and
+  /// margin are taken from `hog` and `margin` above, which the third pass may update).
+  whitened::SegmentDescription segment;
 };
 
 struct FrameInfo {

@@ -3,6 +3,7 @@
 // convex crease (one box's two faces) does not split an object.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
@@ -35,9 +36,11 @@ std::pair<int, double> bestCover(const cv::Mat& labels, const cv::Mat& truth, in
   return best;
 }
 
-rgbd::Segmentation segmentWithConvexity(const rgbd::synthetic::SyntheticScene& scene, bool convexity) {
+rgbd::Segmentation segmentWithConvexity(const rgbd::synthetic::SyntheticScene& scene, bool convexity,
+                                        double grid_concavity = 0.04) {
   auto params = rgbd::FrameSegmenterParams::fromConfig();
   params.segmenter.convexity = convexity;
+  params.segmenter.grid_concavity = grid_concavity;
   rgbd::FrameSegmenter segmenter(params);
   return segmenter.compute(scene.frame);
 }
@@ -65,6 +68,61 @@ TEST(Convexity, ConvexCreaseKeepsABoxWhole) {
   EXPECT_GT(a.second, 0.85);
 }
 
+/// An organized cloud of one colour folded at x = 0 by a smooth fillet,
+/// z = 1 -+ k * sqrt(x^2 + a^2) (metres): a valley (concave, seen from the
+/// camera) or a ridge (convex). The normals turn ~7 degrees a grid step, under
+/// the grid pass's 10, so only a concavity test can see the crease.
+rgbd::FilteredCloud foldedSheet(bool concave) {
+  const int w = 80, h = 40;
+  const float step = 0.005f, k = 0.7f, a = 0.03f, sign = concave ? -1.0f : 1.0f;
+  rgbd::FilteredCloud fc;
+  fc.grid_step = 2;
+  fc.frame_width = 2 * w;
+  fc.frame_height = 2 * h;
+  fc.camera.width = fc.frame_width;
+  fc.camera.height = fc.frame_height;
+  fc.camera.fx = fc.camera.fy = 525.0;
+  fc.camera.cx = fc.frame_width / 2.0;
+  fc.camera.cy = fc.frame_height / 2.0;
+  fc.cloud->width = w;
+  fc.cloud->height = h;
+  fc.cloud->points.resize(w * h);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const float x = (c - w / 2 + 0.5f) * step, y = (r - h / 2) * step;
+      const float root = std::sqrt(x * x + a * a), slope = sign * k * x / root;
+      rgbd::CloudPoint& p = fc.cloud->points[r * w + c];
+      p.x = x, p.y = y, p.z = 1.0f + sign * k * root;
+      const Eigen::Vector3f n = Eigen::Vector3f(slope, 0, -1).normalized();  // toward the camera
+      p.normal_x = n.x(), p.normal_y = n.y(), p.normal_z = n.z();
+      p.r = p.g = p.b = 128;
+    }
+  return fc;
+}
+
+/// Segments of the grid pass alone (no merging pass, no planes removed).
+size_t gridSegmentsOfSheet(bool concave, double grid_concavity) {
+  rgbd::SegmenterParams p;
+  p.remove_planes = false;
+  p.convexity = false;
+  p.merge = false;
+  p.grid_concavity = grid_concavity;
+  rgbd::Segmenter segmenter(p);
+  return segmenter.compute(foldedSheet(concave)).segments.size();
+}
+
+TEST(Convexity, GridConcavityCutsASmoothConcaveCrease) {
+  // mOSD's stacked boxes of one print: the crease is blended over a few grid
+  // points, so each edge bends little and only their concavity separates.
+  EXPECT_EQ(gridSegmentsOfSheet(true, 0.0), 1u);
+  EXPECT_EQ(gridSegmentsOfSheet(true, 0.04), 2u);
+  // A ridge bends as much, the other way: one object.
+  EXPECT_EQ(gridSegmentsOfSheet(false, 0.0), 1u);
+  EXPECT_EQ(gridSegmentsOfSheet(false, 0.04), 1u);
+  // Known limit, not asserted: the convexity pass may join the cut strips back
+  // (their patch normals differ less than convex_tolerance), as it does here.
+}
+
 TEST(Convexity, RejectsBadPatchParameters) {
   rgbd::SegmenterParams p;
   p.convex_patch = 1;
@@ -72,4 +130,7 @@ TEST(Convexity, RejectsBadPatchParameters) {
   p = rgbd::SegmenterParams();
   p.convex_tolerance = -1;
   EXPECT_NE(p.problem().find("convex_tolerance"), std::string::npos);
+  p = rgbd::SegmenterParams();
+  p.grid_concavity = -0.1;
+  EXPECT_NE(p.problem().find("grid_concavity"), std::string::npos);
 }

@@ -17,6 +17,9 @@ void connectGrid(const Cloud& cloud, const std::vector<uint8_t>& usable, const s
                  const SegmenterParams& params, const GridTolerances& tol, DisjointSets& sets) {
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const float lab2 = static_cast<float>(params.lab_threshold * params.lab_threshold);
+  const float concave_cut = static_cast<float>(params.grid_concavity);
+  // A crease's normals are blended over a few grid points, so each edge across it
+  // bends a little; only a line of such edges separates, while noise cuts at random.
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const int i = r * w + c;
@@ -25,7 +28,8 @@ void connectGrid(const Cloud& cloud, const std::vector<uint8_t>& usable, const s
       for (int j : {c + 1 < w ? i + 1 : -1, r + 1 < h ? i + w : -1}) {
         if (j < 0 || !usable[j]) continue;
         const CloudPoint& q = cloud.points[j];
-        if (tol.continuous(p, q) && normalsAgree(p, q, tol.minDotAt(p.z)) && labDistance2(lab[i], lab[j]) < lab2)
+        if (tol.continuous(p, q) && normalsAgree(p, q, tol.minDotAt(p.z)) && labDistance2(lab[i], lab[j]) < lab2 &&
+            !concaveEdge(p, q, concave_cut))
           sets.unite(i, j);
       }
     }

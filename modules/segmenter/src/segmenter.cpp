@@ -32,6 +32,7 @@ std::string SegmenterParams::problem() const {
   if (!(merge_max_concave >= 0 && merge_max_concave <= 1)) return "merge_max_concave must be in [0, 1]";
   if (!(merge_distance_factor >= 1 && merge_distance_factor <= 10)) return "merge_distance_factor must be in [1, 10]";
   if (!(concavity_tolerance >= 0 && concavity_tolerance <= 2)) return "concavity_tolerance must be in [0, 2]";
+  if (!(grid_concavity >= 0 && grid_concavity <= 2)) return "grid_concavity must be in [0, 2] (0 = off)";
   if (convex_patch < 2 || convex_patch > 64) return "convex_patch must be in 2..64 grid points, got " + std::to_string(convex_patch);
   if (!(convex_tolerance >= 0 && convex_tolerance <= 60)) return "convex_tolerance must be in [0, 60] degrees";
   if (convex_fragment < 0) return "convex_fragment must be >= 0 (0 = off), got " + std::to_string(convex_fragment);
@@ -85,6 +86,9 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("convexity"), p.convexity,
                  "fast: join grid patches across convex or smooth connections, split at concave ones (LCCP on the "
                  "grid; replaces merge)")->capture_default_str();
+  app.add_option(name("grid-concavity"), p.grid_concavity,
+                 "fast: grid neighbours whose (n_p-n_q).(p-q)/|p-q| is below minus this are not joined: a concave "
+                 "crease cuts even a smooth one-colour surface (0 = off)")->capture_default_str();
   app.add_option(name("convex-patch"), p.convex_patch, "fast: side of a convexity patch, grid points")
       ->capture_default_str();
   app.add_option(name("convex-tolerance"), p.convex_tolerance,
@@ -143,18 +147,67 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
   return detail::gridSegments(fc, usable, lab, params_, planes_, sets);
 }
 
+namespace {
+
+/// One grid point around a pixel: its label and its raw depth (0 = none).
+struct GridSample {
+  uint16_t label = 0, depth_mm = 0;
+  int du = 0, dv = 0;  ///< pixel offset from the pixel being labelled
+};
+
+/// Depth-guided upsampling of one pixel of depth d_mm: of the grid points
+/// around it, those whose raw depth matches within the sensor's noise; of
+/// those the nearest in the image; with none, the closest in depth. A pixel
+/// just off an object's silhouette takes the background's label, not the object's.
+uint16_t guidedLabel(const GridSample* g, int n, int d_mm, int step) {
+  const int tol_mm = std::max(4, d_mm * d_mm / 250000);  // 4 mm up to 1 m, then ~z^2 (Kinect noise)
+  int best = -1, best_cost = std::numeric_limits<int>::max();
+  for (int k = 0; k < n; ++k) {
+    if (g[k].depth_mm == 0) continue;
+    const int dz = std::abs(int(g[k].depth_mm) - d_mm);
+    const int cost = dz <= tol_mm ? g[k].du * g[k].du + g[k].dv * g[k].dv : 4 * step * step + dz;
+    if (cost < best_cost) best_cost = cost, best = g[k].label;
+  }
+  return best < 0 ? g[0].label : static_cast<uint16_t>(best);
+}
+
+}  // namespace
+
 cv::Mat fullResolutionLabels(const Segmentation& s, const cv::Mat& depth) {
   cv::Mat full = cv::Mat::zeros(s.frame_height, s.frame_width, CV_16UC1);
   if (s.labels.empty()) return full;
   const int step = std::max(1, s.label_step);
+  const bool has_depth = !depth.empty() && depth.size() == full.size() && depth.type() == CV_16UC1;
+  const bool guided = step > 1 && has_depth;
+  const int rows = s.labels.rows, cols = s.labels.cols;
   for (int v = 0; v < s.frame_height; ++v) {
-    const int r = std::min(v / step, s.labels.rows - 1);
-    const uint16_t* src = s.labels.ptr<uint16_t>(r);
+    const int r0 = std::min(v / step, rows - 1), r1 = std::min(r0 + 1, rows - 1);
+    const uint16_t* l0 = s.labels.ptr<uint16_t>(r0);
+    const uint16_t* l1 = s.labels.ptr<uint16_t>(r1);
+    const uint16_t* d = has_depth ? depth.ptr<uint16_t>(v) : nullptr;
+    const bool row1_in = guided && r1 * step < depth.rows;
+    const uint16_t* d0 = guided ? depth.ptr<uint16_t>(std::min(r0 * step, depth.rows - 1)) : nullptr;
+    const uint16_t* d1 = row1_in ? depth.ptr<uint16_t>(r1 * step) : nullptr;
     uint16_t* dst = full.ptr<uint16_t>(v);
-    const uint16_t* d = (!depth.empty() && depth.size() == full.size()) ? depth.ptr<uint16_t>(v) : nullptr;
     for (int u = 0; u < s.frame_width; ++u) {
-      const int c = std::min(u / step, s.labels.cols - 1);
-      dst[u] = (d && d[u] == 0) ? 0 : src[c];
+      if (d && d[u] == 0) continue;
+      const int c0 = std::min(u / step, cols - 1), c1 = std::min(c0 + 1, cols - 1);
+      const uint16_t a = l0[c0];
+      if (!guided || (a == l0[c1] && a == l1[c0] && a == l1[c1])) {  // one label around: nothing to choose
+        dst[u] = a;
+        continue;
+      }
+      // The four grid points around (u, v), the pixel's own block first.
+      GridSample g[4];
+      int n = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int c = (k & 1) ? c1 : c0;
+        const int gu = c * step;
+        const uint16_t* dr = (k & 2) ? d1 : d0;
+        if (gu >= depth.cols || dr == nullptr) continue;
+        g[n++] = {(k & 2) ? l1[c] : l0[c], dr[gu], gu - u, ((k & 2) ? r1 : r0) * step - v};
+      }
+      dst[u] = n ? guidedLabel(g, n, d[u], step) : a;
     }
   }
   return full;

@@ -26,6 +26,13 @@ inline bool normalsAgree(const CloudPoint& p, const CloudPoint& q, float min_dot
   return !(dot < min_dot);  // NaN passes
 }
 
+/// A concave grid edge: (n_p - n_q).(p - q)/|p - q| below -cut (cut > 0; an unknown normal is not concave).
+inline bool concaveEdge(const CloudPoint& p, const CloudPoint& q, float cut) {
+  if (!(cut > 0)) return false;
+  const Eigen::Vector3f d = p.getVector3fMap() - q.getVector3fMap();
+  return (normalOf(p) - normalOf(q)).dot(d) < -cut * std::max(d.norm(), 1e-6f);
+}
+
 /// CIE L*a*b* (D65) of every point's colour, via OpenCV's 8-bit conversion.
 std::vector<cv::Vec3f> labOf(const Cloud& cloud);
 

@@ -48,6 +48,7 @@ struct SegmenterParams {
   double concavity_tolerance = 0.05;   ///< (n_p - n_q).(p - q)/|p - q| below -this is a concave edge
   // fast mode: convexity (LCCP's local convexity on the grid; replaces merge when on)
   bool convexity = false;
+  double grid_concavity = 0.0;         ///< grid pass: neighbours with (n_p - n_q).(p - q)/|p - q| below -this stay apart (0 = off)
   int convex_patch = 6;                ///< grid points: side of the square tiles that cut components into patches
   double convex_tolerance = 10.0;      ///< degrees: a concave connection of patches with closer normals is kept
   bool convex_sanity = true;           ///< LCCP's sanity check: no convex join along the crease line
@@ -93,9 +94,12 @@ class Segmenter {
   std::vector<Plane> planes_;
 };
 
-/// The label image on the full frame grid (CV_16UC1, frame_height x frame_width):
-/// a subsampled label image repeated over each step x step block; where `depth`
-/// (CV_16UC1, optional) has no value the label is 0.
+/// The label image on the full frame grid (CV_16UC1, frame_height x frame_width).
+/// With the frame's `depth` (CV_16UC1, mm), a pixel takes the label of the
+/// nearest of the four grid points around it whose depth matches its own
+/// (within 4 mm, ~z^2 beyond 1 m), else of the one closest in depth, so a
+/// silhouette falls where the depth jumps; where `depth` has no value the label
+/// is 0. Without depth each grid label covers its step x step block.
 cv::Mat fullResolutionLabels(const Segmentation& segmentation, const cv::Mat& depth = cv::Mat());
 
 }  // namespace rgbd

@@ -2,6 +2,7 @@
 // sensor's 30 Hz and flat out, in fast and paper mode, and measures per stage
 // and end to end (capture time -> detections): throughput, latency
 // p50/p95/p99, dropped frames, CPU and memory of every process.
+#include <malloc.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -17,6 +18,9 @@
 #include "rgbd/launcher/supervisor.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/pipeline_bench/pipeline_bench.hpp"
+#ifdef RGBD_BENCH_IN_PROCESS
+#include "rgbd/pipeline_bench/in_process.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace rgbd;
@@ -69,6 +73,23 @@ std::string selfBinDir() {
   return ec ? "." : self.parent_path().string();
 }
 
+/// Each process's in-process cost beside its CPU per message (in_process.hpp), when built with the stages.
+nlohmann::json inProcessFigures(const std::string& source, const std::string& mode, int frames,
+                                const std::string& config_dir) {
+  nlohmann::json out = nlohmann::json::object();
+#ifdef RGBD_BENCH_IN_PROCESS
+  if (frames <= 0) return out;
+  std::cout << "rgbd-bench: " << mode << ", the stages in process on " << frames << " frames ..." << std::flush;
+  for (const auto& [name, c] : bench::inProcessCosts(source, mode == "paper", frames, config_dir))
+    out[name] = {{"algorithm_ms", std::round(c.algorithm_ms * 100) / 100},
+                 {"with_messages_ms", std::round(c.with_messages_ms * 100) / 100}, {"frames", c.frames}};
+  std::cout << " done" << std::endl;
+#else
+  (void)source, (void)mode, (void)frames, (void)config_dir;
+#endif
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,6 +98,7 @@ int main(int argc, char** argv) {
   std::string pipeline_file = configDir() + "/bench.yaml", source = "", modes = "fast,paper",
               rates = "30,0", out_dir = "out/bench", lcm_url;
   double duration = 20, warmup = 3, tail = 6;
+  int in_process_frames = 60;
   bool private_network = true;
   // What cloud-filter, segmenter and kinect-capture set for themselves (mallopt in
   // their main): keep frame-sized buffers in the heap instead of mapping fresh
@@ -101,9 +123,17 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: the project's, in a private network namespace)");
   app.add_flag("!--host-network", private_network, "Do not enter a private network namespace");
+  app.add_option("--in-process-frames", in_process_frames,
+                 "Frames on which each stage also runs inside the bench's own process, for its cost without being a "
+                 "process (0 = not measured)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--glibc-tunables", tunables, "GLIBC_TUNABLES given to every module (\"\" = none)")
       ->capture_default_str();
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
+  // The heap as cloud-filter, segmenter and kinect-capture set theirs, for the stages run in process.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
   launcher::PipelineConfig base;
   try {
@@ -142,6 +172,8 @@ int main(int argc, char** argv) {
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM URL " + url);
     for (const std::string& mode : split(modes)) {
+      const nlohmann::json in_process =
+          inProcessFigures(source, mode, in_process_frames, fs::path(pipeline_file).parent_path().string());
       for (const std::string& rate : split(rates)) {
         const std::string label = mode + "-" + (rate == "0" ? std::string("flat-out") : rate + "hz");
         launcher::PipelineConfig config = base;
@@ -229,6 +261,7 @@ int main(int argc, char** argv) {
             const double published = recorder.published[ch->second] * seconds / duration;
             pj["cpu_ms_per_message"] = round1(bench::cpuMsPerMessage(cpu_s, static_cast<int64_t>(std::llround(published))));
           }
+          if (in_process.contains(name)) pj["in_process"] = in_process[name];
           run["processes"][name] = pj;
         }
         runs.push_back(run);

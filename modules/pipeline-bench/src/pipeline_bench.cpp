@@ -150,7 +150,7 @@ double loadAverage1() {
 
 std::string sideBySideTable(const nlohmann::json& runs) {
   auto fmt = [](const nlohmann::json& v) {
-    if (v.is_null() || !v.is_number()) return std::string("-");
+    if (v.is_null() || !v.is_number() || !std::isfinite(v.get<double>())) return std::string("-");
     char buf[32];
     std::snprintf(buf, sizeof(buf), "%.1f", v.get<double>());
     return std::string(buf);
@@ -200,6 +200,11 @@ std::string sideBySideTable(const nlohmann::json& runs) {
   for (const std::string& p : processes) {
     row(p + " CPU %", [&](const nlohmann::json& r) { return proc(r, p, "cpu_percent"); });
     row(p + " CPU ms per message out", [&](const nlohmann::json& r) { return proc(r, p, "cpu_ms_per_message"); });
+    row(p + " in process: algorithm / with messages ms", [&](const nlohmann::json& r) {
+      if (!r["processes"].contains(p) || !r["processes"][p].contains("in_process")) return std::string("-");
+      const nlohmann::json& c = r["processes"][p]["in_process"];
+      return fmt(c.value("algorithm_ms", nlohmann::json())) + " / " + fmt(c.value("with_messages_ms", nlohmann::json()));
+    });
     row(p + " RSS MB max", [&](const nlohmann::json& r) { return proc(r, p, "rss_mb_max"); });
   }
   return out.str();

@@ -33,6 +33,41 @@ Plane towardCamera(const Eigen::Vector3f& normal, const Eigen::Vector3f& on_plan
   return pl;
 }
 
+/// The sample's points, normals and distance tolerances side by side: the RANSAC
+/// loop tests every hypothesis against all of them, and the cloud's 48-byte
+/// points scattered over the grid made that loop most of the segmenter's time.
+struct SampleArrays {
+  std::vector<float> x, y, z, nx, ny, nz, tol;
+  SampleArrays(const Cloud& cloud, const std::vector<int>& sample, float plane_distance) {
+    for (std::vector<float>* v : {&x, &y, &z, &nx, &ny, &nz, &tol}) v->reserve(sample.size());
+    for (int i : sample) {
+      const CloudPoint& p = cloud.points[i];
+      x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+      nx.push_back(p.normal_x), ny.push_back(p.normal_y), nz.push_back(p.normal_z);
+      tol.push_back(plane_distance * std::max(1.0f, p.z * p.z));
+    }
+  }
+  /// Inliers of `pl` (the same test as removePlanes' inlier(), in the same float
+  /// arithmetic), stopping once they can no longer exceed `to_beat`.
+  int inliers(const Plane& pl, float cos_angle, int to_beat) const {
+    const int n = static_cast<int>(x.size());
+    const float a = pl.normal.x(), b = pl.normal.y(), c = pl.normal.z(), d = pl.d;
+    int count = 0;
+    // Branch-free blocks (the compiler vectorises them), the early stop between blocks.
+    constexpr int kBlock = 128;
+    for (int i0 = 0; i0 < n; i0 += kBlock) {
+      if (count + (n - i0) <= to_beat) return count;
+      const int i1 = std::min(n, i0 + kBlock);
+      for (int i = i0; i < i1; ++i) {
+        const float dist = (a * x[i] + b * y[i]) + c * z[i] + d;
+        const float cosn = (nx[i] * a + ny[i] * b) + nz[i] * c;
+        count += (std::fabs(dist) <= tol[i]) & !(std::fabs(cosn) < cos_angle);
+      }
+    }
+    return count;
+  }
+};
+
 }  // namespace
 
 std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& params, std::vector<uint8_t>& usable) {
@@ -52,6 +87,7 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
   for (int k = 0; k < params.max_planes; ++k) {
     const std::vector<int> sample = sparseSample(cloud, usable);
     if (sample.size() < 30) break;
+    const SampleArrays arrays(cloud, sample, pd);
     Plane best;
     std::uniform_int_distribution<size_t> pick(0, sample.size() - 1);
     for (int it = 0; it < params.plane_iterations; ++it) {
@@ -61,7 +97,7 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
       const Eigen::Vector3f nrm = (b - a).cross(c - a);
       if (!(nrm.norm() > 1e-9f)) continue;
       Plane pl = towardCamera(nrm.normalized(), a);
-      for (int i : sample) pl.inliers += inlier(pl, cloud.points[i]) ? 1 : 0;
+      pl.inliers = arrays.inliers(pl, cos_angle, best.inliers);
       if (pl.inliers > best.inliers) best = pl;
     }
     if (best.inliers < 3) break;

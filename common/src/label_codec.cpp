@@ -1,7 +1,7 @@
 #include "rgbd/label_codec.hpp"
 
-#include <set>
 #include <string>
+#include <vector>
 
 #include "rgbd/compression.hpp"
 #include "rgbd/segment_list_t.hpp"
@@ -36,11 +36,14 @@ cv::Mat decodeLabels(const segment_list_t& msg) {
   } else {
     throw CodecError("label image has an unknown encoding or the wrong size");
   }
-  std::set<uint16_t> ids;
-  for (const auto& s : msg.segments) ids.insert(static_cast<uint16_t>(s.id));
-  for (auto it = labels.begin<uint16_t>(); it != labels.end<uint16_t>(); ++it)
-    if (*it != 0 && !ids.count(*it))
-      throw CodecError("label image holds " + std::to_string(*it) + ", which is no segment's id");
+  // Every label is a segment's id: a table of the 2^16 labels keeps this pass over the
+  // pixels flat (a std::set per pixel was 5% of hog-detector's CPU).
+  std::vector<uint8_t> known(1 << 16, 0);
+  known[0] = 1;
+  for (const auto& s : msg.segments) known[static_cast<uint16_t>(s.id)] = 1;
+  const uint16_t* px = labels.ptr<uint16_t>();  // freshly allocated: continuous
+  for (size_t i = 0, n = labels.total(); i < n; ++i)
+    if (!known[px[i]]) throw CodecError("label image holds " + std::to_string(px[i]) + ", which is no segment's id");
   return labels;
 }
 

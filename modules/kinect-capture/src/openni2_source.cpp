@@ -128,22 +128,40 @@ struct OpenNI2Source::Impl {
     if (best >= 0) s.setVideoMode(modes[best]);  // failure leaves the current mode, checked below
   }
 
+  // Opens the device or recording, creates, checks and starts both streams;
+  // on a throw, close() (in ~Impl) undoes what was done.
   void open() {
-    const std::string path = uri;
     file = endsWith(uri, ".oni") || (fs::is_regular_file(uri));
-    std::string open_uri = uri;
-    if (file) {
-      if (!fs::is_regular_file(path)) throw SourceError("oni:" + path + ": no such file");
-      if (!oniHasCropping(path)) {
-        // See addOniCropping: without it OpenNI 2.2 plays no frame at all.
-        std::random_device rd;
-        temp_copy = (fs::temp_directory_path() / ("rgbd-oni-" + std::to_string(rd()) + ".oni")).string();
-        fs::copy_file(path, temp_copy, fs::copy_options::overwrite_existing);
-        addOniCropping(temp_copy);
-        spdlog::info("{}: recording lacks xnCropping (OpenNI 2.2 would play no frame); playing a patched copy", name());
-        open_uri = temp_copy;
-      }
-    }
+    openDevice(file ? playableRecording() : uri);
+    createStreams();
+    if (file)
+      readRecordingSetup();
+    else
+      configureLiveStreams();
+    checkPixelFormats();
+    setIntrinsics(color.getVideoMode());
+    if (depth.start() != openni::STATUS_OK) fail("cannot start the depth stream");
+    started = true;
+    started_at_us = wallMicros();
+    if (color.start() != openni::STATUS_OK) fail("cannot start the colour stream");
+  }
+
+  // The recording to play: uri itself, or a patched copy when it lacks
+  // xnCropping (see addOniCropping: without it OpenNI 2.2 plays no frame at all).
+  std::string playableRecording() {
+    if (!fs::is_regular_file(uri)) throw SourceError("oni:" + uri + ": no such file");
+    if (oniHasCropping(uri)) return uri;
+    std::random_device rd;
+    temp_copy = (fs::temp_directory_path() / ("rgbd-oni-" + std::to_string(rd()) + ".oni")).string();
+    fs::copy_file(uri, temp_copy, fs::copy_options::overwrite_existing);
+    addOniCropping(temp_copy);
+    spdlog::info("{}: recording lacks xnCropping (OpenNI 2.2 would play no frame); playing a patched copy", name());
+    return temp_copy;
+  }
+
+  // OpenNI2 up, the device (or recording) at open_uri opened and, for a
+  // recording, its playback set up (loop, pace).
+  void openDevice(const std::string& open_uri) {
     try {
       acquireOpenNI();
     } catch (const SourceError& e) {
@@ -155,39 +173,53 @@ struct OpenNI2Source::Impl {
       if (!file && uri.empty()) fail("no OpenNI2 device found (PrimeSense/Xtion; a Kinect v1 needs freenect:)");
       fail(file ? "cannot open the recording" : "cannot open device '" + uri + "'");
     }
-    if (file) {
-      playback = device.getPlaybackControl();
-      if (playback == nullptr) fail("the recording has no playback control");
-      playback->setRepeatEnabled(options.loop);
-      // Manual speed (-1): the player hands out the next frame only when asked,
-      // so reading as fast as we can loses nothing; speed 1 keeps the recorded pace.
-      playback->setSpeed(options.realtime ? 1.0f : -1.0f);
-    }
+    if (!file) return;
+    playback = device.getPlaybackControl();
+    if (playback == nullptr) fail("the recording has no playback control");
+    playback->setRepeatEnabled(options.loop);
+    // Manual speed (-1): the player hands out the next frame only when asked,
+    // so reading as fast as we can loses nothing; speed 1 keeps the recorded pace.
+    playback->setSpeed(options.realtime ? 1.0f : -1.0f);
+  }
+
+  void createStreams() {
     if (!device.hasSensor(openni::SENSOR_DEPTH)) fail("has no depth sensor");
     if (!device.hasSensor(openni::SENSOR_COLOR)) fail("has no colour sensor");
     if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK) fail("cannot create the depth stream");
     depth_created = true;
     if (color.create(device, openni::SENSOR_COLOR) != openni::STATUS_OK) fail("cannot create the colour stream");
     color_created = true;
-    if (!file) {
-      pickMode(depth, openni::PIXEL_FORMAT_DEPTH_1_MM);
-      pickMode(color, openni::PIXEL_FORMAT_RGB888);
-      depth.setMirroringEnabled(false);
-      color.setMirroringEnabled(false);
-      if (device.isImageRegistrationModeSupported(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR))
-        registered = device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK;
-      device.setDepthColorSyncEnabled(true);  // not every driver has it (Dummy does not); pairing below copes
-      if (!registered) spdlog::warn("{}: depth-to-colour registration not supported; depth is not registered", name());
-    } else {
-      registered = device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
-      recorded_frames = std::min(playback->getNumberOfFrames(depth), playback->getNumberOfFrames(color));
-    }
+  }
+
+  // A live device: VGA at 30 Hz if offered, not mirrored, depth registered to
+  // colour where the driver can.
+  void configureLiveStreams() {
+    pickMode(depth, openni::PIXEL_FORMAT_DEPTH_1_MM);
+    pickMode(color, openni::PIXEL_FORMAT_RGB888);
+    depth.setMirroringEnabled(false);
+    color.setMirroringEnabled(false);
+    if (device.isImageRegistrationModeSupported(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR))
+      registered = device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK;
+    device.setDepthColorSyncEnabled(true);  // not every driver has it (Dummy does not); pairing below copes
+    if (!registered) spdlog::warn("{}: depth-to-colour registration not supported; depth is not registered", name());
+  }
+
+  void readRecordingSetup() {
+    registered = device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
+    recorded_frames = std::min(playback->getNumberOfFrames(depth), playback->getNumberOfFrames(color));
+  }
+
+  void checkPixelFormats() {
     const openni::PixelFormat df = depth.getVideoMode().getPixelFormat();
     if (df != openni::PIXEL_FORMAT_DEPTH_1_MM && df != openni::PIXEL_FORMAT_DEPTH_100_UM)
       fail("depth stream is not in millimetres or 100 um (format " + std::to_string(df) + ")");
     if (color.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888)
       fail("colour stream is not RGB888 (format " + std::to_string(color.getVideoMode().getPixelFormat()) + ")");
-    const openni::VideoMode cm = color.getVideoMode();
+  }
+
+  // The frame period and the colour camera's intrinsics: from its field of view
+  // unless configured (or the driver reports none).
+  void setIntrinsics(const openni::VideoMode& cm) {
     if (cm.getFps() > 0) period_us = 1000000 / cm.getFps();
     camera.width = cm.getResolutionX();
     camera.height = cm.getResolutionY();
@@ -207,10 +239,6 @@ struct OpenNI2Source::Impl {
       camera.cx = (options.camera.cx + 0.5) * sx - 0.5;
       camera.cy = (options.camera.cy + 0.5) * sy - 0.5;
     }
-    if (depth.start() != openni::STATUS_OK) fail("cannot start the depth stream");
-    started = true;
-    started_at_us = wallMicros();
-    if (color.start() != openni::STATUS_OK) fail("cannot start the colour stream");
   }
 
   // Depth and colour frames of one instant: the same frame index in a recording

@@ -85,6 +85,230 @@ struct ModeRun {
   double seg_ms = 0, det_ms = 0;
 };
 
+struct EvalOptions {
+  rgbd::DetectorOptions detector;
+  rgbd::FrameSegmenterOptions segmenter;
+  std::string out_dir, title = "rgbd-eval: Table 1";
+  std::vector<std::string> sequences, modes;
+  int max_frames = 0, examples_per = 2;
+  double voc_iou = 0.5, progress_s = 5.0;
+  bool draw = false;
+};
+
+void addEvalOptions(CLI::App& app, EvalOptions& o) {
+  rgbd::addDetectorOptions(app, o.detector);
+  rgbd::addFrameSegmenterOptions(app, o.segmenter);
+  app.add_option("--out", o.out_dir, "Output folder: table1.json, table1.md, table1.csv, frames.csv, report.html (and drawings with --draw)")
+      ->required();
+  app.add_option("--modes", o.modes,
+                 "Segmentation modes to run on the same frames, e.g. fast,paper (overrides --mode); with more than "
+                 "one, the rows of a mode other than fast are named '<method> (<mode>)'")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"fast", "paper"}));
+  app.add_option("--max-frames", o.max_frames, "Frames per sequence at most (0 = all)")->capture_default_str();
+  app.add_flag("--draw", o.draw, "Write OUT/<sequence>/<frame>.png with each method's best detection "
+                                 "(<frame>-<mode>.png for the further modes)");
+  app.add_option("--examples", o.examples_per,
+                 "Example frames per sequence and mode in report.html: a correct and a missed one of the first "
+                 "method alternately (0 = none)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  app.add_option("--voc-iou", o.voc_iou, "IoU a hypothesis needs with a labelled box to be true (PASCAL VOC: 0.5)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  app.add_option("--progress-every", o.progress_s, "Seconds between progress lines on stderr (0 = only per sequence)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--title", o.title, "Title of report.html")->capture_default_str();
+  app.add_option("sequences", o.sequences, "Sequence folders (SEQ/rgb.txt, depth.txt, camera.yaml, labels.csv)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+}
+
+// One segmenter + detector + table per mode (--modes, else --mode); a mode
+// listed twice is an error.
+std::vector<ModeRun> makeRuns(const EvalOptions& o, const rgbd::DetectorParams& params,
+                              const std::vector<rgbd::Prototype>& prototypes) {
+  const std::vector<std::string>& modes = o.modes;
+  for (size_t i = 0; i < modes.size(); ++i)
+    for (size_t k = 0; k < i; ++k)
+      if (modes[i] == modes[k]) throw std::invalid_argument("--modes lists '" + modes[i] + "' twice");
+  std::vector<ModeRun> runs;
+  for (const std::string& mode : modes) {
+    ModeRun r;
+    r.mode = mode;
+    r.suffix = modes.size() > 1 && mode != "fast" ? " (" + mode + ")" : "";
+    r.segmenter = std::make_unique<rgbd::FrameSegmenter>(rgbd::FrameSegmenterParams::fromConfig(
+        o.segmenter.filter_config, o.segmenter.segmenter_config, mode == "paper"));
+    r.detector = std::make_unique<rgbd::HogDetector>(params);
+    r.detector->setPrototypes(prototypes);
+    r.table = std::make_unique<rgbd::Table1Builder>(params.methods, o.voc_iou);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+size_t framesToRun(const rgbd::SequenceFolder& seq, int max_frames) {
+  return max_frames > 0 ? std::min(seq.size(), static_cast<size_t>(max_frames)) : seq.size();
+}
+
+// Frames done of the total, elapsed and ETA for the progress lines.
+struct Progress {
+  size_t total = 0, done = 0;
+  Clock::time_point start = Clock::now(), last = start;
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  std::string eta() const { return done > 0 ? duration(elapsed() / done * (total - done)) : std::string("?"); }
+  double percent() const { return 100.0 * done / std::max<size_t>(total, 1); }
+};
+
+// What every frame needs besides the frame: the options, the runs and the
+// report's examples collected so far.
+struct Evaluation {
+  const EvalOptions& o;
+  const rgbd::DetectorParams& params;
+  std::vector<ModeRun>& runs;
+  std::vector<rgbd::ExampleFrame>& examples;
+};
+
+// Examples: alternately a correct and a missed frame of the first method, while
+// there are; shown counts them per outcome ([0] missed, [1] correct).
+void maybeAddExample(const Evaluation& ev, const rgbd::SequenceFolder& seq, size_t i, const ModeRun& r,
+                     const rgbd::RgbdFrame& frame, const rgbd::DetectionList& list,
+                     const std::vector<cv::Rect>& labels, cv::Mat& drawing, const std::string& rel,
+                     std::vector<int>& shown) {
+  const std::vector<rgbd::DetectionMethod>& methods = ev.params.methods;
+  const int b = rgbd::bestOf(list, methods.front());
+  const bool ok = b >= 0 && rgbd::centreInside(list.detections[b].box, labels);
+  const int want_ok = (ev.o.examples_per + 1) / 2, want_miss = ev.o.examples_per / 2;
+  if (shown[ok] >= (ok ? want_ok : want_miss)) return;
+  ++shown[ok];
+  if (drawing.empty())
+    drawing = drawDetections(frame, list, methods, labels, ev.runs.size() > 1 ? r.mode : "");
+  rgbd::ExampleFrame e;
+  e.sequence = seq.name();
+  e.mode = r.mode;
+  e.frame = seq.frameName(i);
+  e.caption = rgbd::methodName(methods.front()) + (ok ? " correct" : b >= 0 ? " missed" : " found nothing");
+  cv::imencode(".jpg", drawing, e.image, {cv::IMWRITE_JPEG_QUALITY, 85});
+  if (ev.o.draw) e.link = rel;
+  ev.examples.push_back(std::move(e));
+}
+
+// Frame i of seq through run k: segment, detect, score, draw (--draw), maybe an example.
+void runFrame(const Evaluation& ev, const rgbd::SequenceFolder& seq, size_t i, size_t k,
+              const rgbd::RgbdFrame& frame, const std::vector<cv::Rect>& labels, std::vector<int>& shown) {
+  ModeRun& r = ev.runs[k];
+  const auto t0 = Clock::now();
+  const rgbd::Segmentation segmentation = r.segmenter->compute(frame);
+  const auto t1 = Clock::now();
+  const rgbd::DetectionList list = r.detector->detect(frame, segmentation);
+  const auto t2 = Clock::now();
+  r.seg_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+  r.det_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  r.table->addFrame(list, labels, seq.timestamp(i));
+  const std::string tag = k == 0 ? "" : "-" + r.mode;
+  const std::string rel = seq.name() + "/" + seq.frameName(i) + tag + ".png";
+  cv::Mat drawing;
+  if (ev.o.draw) {
+    fs::create_directories(fs::path(ev.o.out_dir) / seq.name());
+    drawing = drawDetections(frame, list, ev.params.methods, labels, ev.runs.size() > 1 ? r.mode : "");
+    const std::string file = (fs::path(ev.o.out_dir) / rel).string();
+    if (!cv::imwrite(file, drawing)) throw std::runtime_error("cannot write " + file);
+  }
+  if (!labels.empty() && ev.o.examples_per > 0)
+    maybeAddExample(ev, seq, i, r, frame, list, labels, drawing, rel, shown);
+}
+
+// Every frame of seq (up to --max-frames) through every run; per-sequence
+// timings to stdout, progress to stderr.
+void evaluateSequence(const Evaluation& ev, const rgbd::SequenceFolder& seq, Progress& progress) {
+  if (!seq.hasLabels()) spdlog::warn("{}: no labels.csv; its frames cannot be scored", seq.path());
+  for (ModeRun& r : ev.runs) {
+    r.table->beginSequence(seq.name(), seq.hasLabels());
+    r.seg_ms = r.det_ms = 0;
+  }
+  std::vector<std::vector<int>> shown(ev.runs.size(), std::vector<int>(2, 0));  // [run][correct?]
+  const size_t n = framesToRun(seq, ev.o.max_frames);
+  for (size_t i = 0; i < n; ++i) {
+    rgbd::RgbdFrame frame = seq.load(i);
+    frame.seq = static_cast<int64_t>(i);
+    frame.utime = static_cast<int64_t>(seq.timestamp(i) * 1e6);
+    std::vector<cv::Rect> labels;
+    for (const rgbd::BoxLabel& l : seq.labels(i)) labels.push_back(l.box);
+    for (size_t k = 0; k < ev.runs.size(); ++k) runFrame(ev, seq, i, k, frame, labels, shown[k]);
+    ++progress.done;
+    if (ev.o.progress_s > 0 &&
+        std::chrono::duration<double>(Clock::now() - progress.last).count() >= ev.o.progress_s) {
+      progress.last = Clock::now();
+      spdlog::info("{} frame {}/{}; all: {}/{} frames ({:.0f}%), ETA {}", seq.name(), i + 1, n, progress.done,
+                   progress.total, progress.percent(), progress.eta());
+    }
+  }
+  for (const ModeRun& r : ev.runs)
+    std::cout << seq.name() << (ev.runs.size() > 1 ? " [" + r.mode + "]" : "") << ": " << n
+              << " frames, segmentation " << (n ? r.seg_ms / n : 0) << " ms/frame, detection "
+              << (n ? r.det_ms / n : 0) << " ms/frame\n";
+  spdlog::info("{} done: {}/{} frames ({:.0f}%), elapsed {}, ETA {}", seq.name(), progress.done, progress.total,
+               progress.percent(), duration(progress.elapsed()), progress.eta());
+}
+
+// The report shows a sequence's examples together: first mode first, then the next.
+void sortExamples(std::vector<rgbd::ExampleFrame>& examples, const std::vector<rgbd::SequenceFolder>& folders,
+                  const std::vector<std::string>& modes) {
+  auto order = [&](const rgbd::ExampleFrame& e) {
+    size_t s = 0;
+    while (s < folders.size() && folders[s].name() != e.sequence) ++s;
+    return std::make_pair(s, static_cast<size_t>(std::find(modes.begin(), modes.end(), e.mode) - modes.begin()));
+  };
+  std::stable_sort(examples.begin(), examples.end(),
+                   [&](const rgbd::ExampleFrame& a, const rgbd::ExampleFrame& b) { return order(a) < order(b); });
+}
+
+// One table: the first run's rows, then each further run's with its suffix.
+rgbd::Table1 mergedTable(const std::vector<ModeRun>& runs) {
+  rgbd::Table1 t = runs.front().table->table();
+  for (const std::string& m : t.methods) t.mode[m] = runs.front().mode;
+  for (size_t k = 1; k < runs.size(); ++k) {
+    rgbd::Table1 other = runs[k].table->table();
+    for (const std::string& m : other.methods) other.mode[m] = runs[k].mode;
+    t.addRows(other, runs[k].suffix);
+  }
+  return t;
+}
+
+void writeText(const std::string& out_dir, const std::string& name, const std::string& text) {
+  const std::string path = (fs::path(out_dir) / name).string();
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+// table1.{json,md,csv}, frames.csv and report.html in --out.
+void writeOutputs(const EvalOptions& o, const rgbd::Table1& t, const std::vector<rgbd::ExampleFrame>& examples,
+                  const std::vector<ModeRun>& runs, const rgbd::DetectorParams& params, size_t n_prototypes,
+                  size_t n_sequences, size_t n_frames) {
+  writeText(o.out_dir, "table1.json", t.toJson().dump(2) + "\n");
+  writeText(o.out_dir, "table1.md", t.toMarkdown());
+  writeText(o.out_dir, "table1.csv", t.toCsv());
+  writeText(o.out_dir, "frames.csv", t.framesCsv());
+  std::string notes = "<p>" + std::to_string(n_sequences) + " sequence(s), " + std::to_string(n_frames) +
+                      " frames; segmentation mode(s):";
+  for (const ModeRun& r : runs) notes += " " + rgbd::htmlEscape(r.mode);
+  notes += "; " + std::to_string(n_prototypes) + " prototype(s); methods:";
+  for (rgbd::DetectionMethod m : params.methods) notes += " " + rgbd::htmlEscape(rgbd::methodName(m));
+  notes += " (the first decides a frame's best detection).</p>";
+  writeText(o.out_dir, "report.html", rgbd::htmlReport(t, examples, o.title, notes));
+}
+
+void printSkipped(const std::vector<ModeRun>& runs) {
+  for (const ModeRun& r : runs) {
+    const rgbd::DetectorStats& s = r.detector->stats();
+    std::cout << "skipped" << (runs.size() > 1 ? " [" + r.mode + "]" : "") << ": " << s.segments_outside
+              << " segment boxes outside the image, " << s.segments_too_small << " too small, "
+              << s.windows_too_large << " windows larger than the frame\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,40 +316,8 @@ int main(int argc, char** argv) {
                "on labelled sequence folders (TUM layout with labels.csv); writes table1.json, table1.md, "
                "table1.csv, frames.csv (each method's best detection and its outcome per frame) and report.html "
                "(self-contained: plots and example frames inline)"};
-  rgbd::DetectorOptions detector_options;
-  rgbd::addDetectorOptions(app, detector_options);
-  rgbd::FrameSegmenterOptions segmenter_options;
-  rgbd::addFrameSegmenterOptions(app, segmenter_options);
-  std::string out_dir, title = "rgbd-eval: Table 1";
-  std::vector<std::string> sequences, modes;
-  int max_frames = 0, examples_per = 2;
-  double voc_iou = 0.5, progress_s = 5.0;
-  bool draw = false;
-  app.add_option("--out", out_dir, "Output folder: table1.json, table1.md, table1.csv, frames.csv, report.html (and drawings with --draw)")
-      ->required();
-  app.add_option("--modes", modes,
-                 "Segmentation modes to run on the same frames, e.g. fast,paper (overrides --mode); with more than "
-                 "one, the rows of a mode other than fast are named '<method> (<mode>)'")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"fast", "paper"}));
-  app.add_option("--max-frames", max_frames, "Frames per sequence at most (0 = all)")->capture_default_str();
-  app.add_flag("--draw", draw, "Write OUT/<sequence>/<frame>.png with each method's best detection "
-                               "(<frame>-<mode>.png for the further modes)");
-  app.add_option("--examples", examples_per,
-                 "Example frames per sequence and mode in report.html: a correct and a missed one of the first "
-                 "method alternately (0 = none)")
-      ->check(CLI::Range(0, 100))
-      ->capture_default_str();
-  app.add_option("--voc-iou", voc_iou, "IoU a hypothesis needs with a labelled box to be true (PASCAL VOC: 0.5)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
-  app.add_option("--progress-every", progress_s, "Seconds between progress lines on stderr (0 = only per sequence)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--title", title, "Title of report.html")->capture_default_str();
-  app.add_option("sequences", sequences, "Sequence folders (SEQ/rgb.txt, depth.txt, camera.yaml, labels.csv)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  EvalOptions o;
+  addEvalOptions(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -136,148 +328,27 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S] %v");
 
   try {
-    if (modes.empty()) modes = {segmenter_options.mode};
-    for (size_t i = 0; i < modes.size(); ++i)
-      for (size_t k = 0; k < i; ++k)
-        if (modes[i] == modes[k]) throw std::invalid_argument("--modes lists '" + modes[i] + "' twice");
-    const rgbd::DetectorParams params = detector_options.resolve();
-    const std::vector<rgbd::Prototype> prototypes = detector_options.loadPrototypes();
-    std::vector<ModeRun> runs;
-    for (const std::string& mode : modes) {
-      ModeRun r;
-      r.mode = mode;
-      r.suffix = modes.size() > 1 && mode != "fast" ? " (" + mode + ")" : "";
-      r.segmenter = std::make_unique<rgbd::FrameSegmenter>(rgbd::FrameSegmenterParams::fromConfig(
-          segmenter_options.filter_config, segmenter_options.segmenter_config, mode == "paper"));
-      r.detector = std::make_unique<rgbd::HogDetector>(params);
-      r.detector->setPrototypes(prototypes);
-      r.table = std::make_unique<rgbd::Table1Builder>(params.methods, voc_iou);
-      runs.push_back(std::move(r));
-    }
+    if (o.modes.empty()) o.modes = {o.segmenter.mode};
+    const rgbd::DetectorParams params = o.detector.resolve();
+    const std::vector<rgbd::Prototype> prototypes = o.detector.loadPrototypes();
+    std::vector<ModeRun> runs = makeRuns(o, params, prototypes);
     // Open every folder first: a bad one fails before a long run, and the total is known.
     std::vector<rgbd::SequenceFolder> folders;
-    size_t total = 0;
-    for (const std::string& path : sequences) {
+    Progress progress;
+    for (const std::string& path : o.sequences) {
       folders.push_back(rgbd::SequenceFolder::open(path));
-      const size_t n = folders.back().size();
-      total += max_frames > 0 ? std::min(n, static_cast<size_t>(max_frames)) : n;
+      progress.total += framesToRun(folders.back(), o.max_frames);
     }
-    fs::create_directories(out_dir);
+    fs::create_directories(o.out_dir);
     std::vector<rgbd::ExampleFrame> examples;
-    const auto start = Clock::now();
-    auto last_progress = start;
-    size_t done = 0;
-    auto eta = [&]() {
-      const double el = std::chrono::duration<double>(Clock::now() - start).count();
-      return done > 0 ? duration(el / done * (total - done)) : std::string("?");
-    };
-    for (const rgbd::SequenceFolder& seq : folders) {
-      if (!seq.hasLabels()) spdlog::warn("{}: no labels.csv; its frames cannot be scored", seq.path());
-      for (ModeRun& r : runs) {
-        r.table->beginSequence(seq.name(), seq.hasLabels());
-        r.seg_ms = r.det_ms = 0;
-      }
-      std::vector<std::vector<int>> shown(runs.size(), std::vector<int>(2, 0));  // [run][correct?]
-      const size_t n = max_frames > 0 ? std::min(seq.size(), static_cast<size_t>(max_frames)) : seq.size();
-      for (size_t i = 0; i < n; ++i) {
-        rgbd::RgbdFrame frame = seq.load(i);
-        frame.seq = static_cast<int64_t>(i);
-        frame.utime = static_cast<int64_t>(seq.timestamp(i) * 1e6);
-        std::vector<cv::Rect> labels;
-        for (const rgbd::BoxLabel& l : seq.labels(i)) labels.push_back(l.box);
-        for (size_t k = 0; k < runs.size(); ++k) {
-          ModeRun& r = runs[k];
-          const auto t0 = Clock::now();
-          const rgbd::Segmentation segmentation = r.segmenter->compute(frame);
-          const auto t1 = Clock::now();
-          const rgbd::DetectionList list = r.detector->detect(frame, segmentation);
-          const auto t2 = Clock::now();
-          r.seg_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-          r.det_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
-          r.table->addFrame(list, labels, seq.timestamp(i));
-          const std::string tag = k == 0 ? "" : "-" + r.mode;
-          const std::string rel = seq.name() + "/" + seq.frameName(i) + tag + ".png";
-          cv::Mat drawing;
-          const std::string mode_caption = runs.size() > 1 ? r.mode : "";
-          if (draw) {
-            fs::create_directories(fs::path(out_dir) / seq.name());
-            drawing = drawDetections(frame, list, params.methods, labels, mode_caption);
-            const std::string file = (fs::path(out_dir) / rel).string();
-            if (!cv::imwrite(file, drawing)) throw std::runtime_error("cannot write " + file);
-          }
-          // Examples: alternately a correct and a missed frame of the first method, while there are.
-          if (!labels.empty() && examples_per > 0) {
-            const int b = rgbd::bestOf(list, params.methods.front());
-            const bool ok = b >= 0 && rgbd::centreInside(list.detections[b].box, labels);
-            const int want_ok = (examples_per + 1) / 2, want_miss = examples_per / 2;
-            if (shown[k][ok] < (ok ? want_ok : want_miss)) {
-              ++shown[k][ok];
-              if (drawing.empty()) drawing = drawDetections(frame, list, params.methods, labels, mode_caption);
-              rgbd::ExampleFrame e;
-              e.sequence = seq.name();
-              e.mode = r.mode;
-              e.frame = seq.frameName(i);
-              e.caption = rgbd::methodName(params.methods.front()) + (ok ? " correct" : b >= 0 ? " missed" : " found nothing");
-              cv::imencode(".jpg", drawing, e.image, {cv::IMWRITE_JPEG_QUALITY, 85});
-              if (draw) e.link = rel;
-              examples.push_back(std::move(e));
-            }
-          }
-        }
-        ++done;
-        if (progress_s > 0 && std::chrono::duration<double>(Clock::now() - last_progress).count() >= progress_s) {
-          last_progress = Clock::now();
-          spdlog::info("{} frame {}/{}; all: {}/{} frames ({:.0f}%), ETA {}", seq.name(), i + 1, n, done, total,
-                       100.0 * done / std::max<size_t>(total, 1), eta());
-        }
-      }
-      for (const ModeRun& r : runs)
-        std::cout << seq.name() << (runs.size() > 1 ? " [" + r.mode + "]" : "") << ": " << n
-                  << " frames, segmentation " << (n ? r.seg_ms / n : 0) << " ms/frame, detection "
-                  << (n ? r.det_ms / n : 0) << " ms/frame\n";
-      spdlog::info("{} done: {}/{} frames ({:.0f}%), elapsed {}, ETA {}", seq.name(), done, total,
-                   100.0 * done / std::max<size_t>(total, 1),
-                   duration(std::chrono::duration<double>(Clock::now() - start).count()), eta());
-    }
-    // The report shows a sequence's examples together: first mode first, then the next.
-    auto order = [&](const rgbd::ExampleFrame& e) {
-      size_t s = 0;
-      while (s < folders.size() && folders[s].name() != e.sequence) ++s;
-      return std::make_pair(s, static_cast<size_t>(std::find(modes.begin(), modes.end(), e.mode) - modes.begin()));
-    };
-    std::stable_sort(examples.begin(), examples.end(),
-                     [&](const rgbd::ExampleFrame& a, const rgbd::ExampleFrame& b) { return order(a) < order(b); });
-    rgbd::Table1 t = runs.front().table->table();
-    for (const std::string& m : t.methods) t.mode[m] = runs.front().mode;
-    for (size_t k = 1; k < runs.size(); ++k) {
-      rgbd::Table1 other = runs[k].table->table();
-      for (const std::string& m : other.methods) other.mode[m] = runs[k].mode;
-      t.addRows(other, runs[k].suffix);
-    }
-    auto write = [&](const std::string& name, const std::string& text) {
-      const std::string path = (fs::path(out_dir) / name).string();
-      std::ofstream f(path);
-      f << text;
-      if (!f) throw std::runtime_error("cannot write " + path);
-    };
-    write("table1.json", t.toJson().dump(2) + "\n");
-    write("table1.md", t.toMarkdown());
-    write("table1.csv", t.toCsv());
-    write("frames.csv", t.framesCsv());
-    std::string notes = "<p>" + std::to_string(folders.size()) + " sequence(s), " + std::to_string(total) +
-                        " frames; segmentation mode(s):";
-    for (const ModeRun& r : runs) notes += " " + rgbd::htmlEscape(r.mode);
-    notes += "; " + std::to_string(prototypes.size()) + " prototype(s); methods:";
-    for (rgbd::DetectionMethod m : params.methods) notes += " " + rgbd::htmlEscape(rgbd::methodName(m));
-    notes += " (the first decides a frame's best detection).</p>";
-    write("report.html", rgbd::htmlReport(t, examples, title, notes));
+    progress.start = progress.last = Clock::now();
+    const Evaluation ev{o, params, runs, examples};
+    for (const rgbd::SequenceFolder& seq : folders) evaluateSequence(ev, seq, progress);
+    sortExamples(examples, folders, o.modes);
+    const rgbd::Table1 t = mergedTable(runs);
+    writeOutputs(o, t, examples, runs, params, prototypes.size(), folders.size(), progress.total);
     std::cout << t.toMarkdown();
-    for (const ModeRun& r : runs) {
-      const rgbd::DetectorStats& s = r.detector->stats();
-      std::cout << "skipped" << (runs.size() > 1 ? " [" + r.mode + "]" : "") << ": " << s.segments_outside
-                << " segment boxes outside the image, " << s.segments_too_small << " too small, "
-                << s.windows_too_large << " windows larger than the frame\n";
-    }
+    printSkipped(runs);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "rgbd-eval: " << e.what() << "\n";

@@ -160,7 +160,7 @@ struct GridSample {
 /// those the nearest in the image; with none, the closest in depth. A pixel
 /// just off an object's silhouette takes the background's label, not the object's.
 uint16_t guidedLabel(const GridSample* g, int n, int d_mm, int step) {
-  const int tol_mm = std::max(4, d_mm * d_mm / 250000);  // 4 mm up to 1 m, then ~z^2 (Kinect noise)
+  const int tol_mm = static_cast<int>(std::max<int64_t>(4, int64_t(d_mm) * d_mm / 250000));  // 4 mm to 1 m, then ~z^2
   int best = -1, best_cost = std::numeric_limits<int>::max();
   for (int k = 0; k < n; ++k) {
     if (g[k].depth_mm == 0) continue;

@@ -17,10 +17,7 @@ int main(int argc, char** argv) {
   rgbd::NodeOptions node_options;
   node_options.module = "hog-detector";
   rgbd::addNodeOptions(app, node_options);
-  rgbd::DetectorOptions detector_options;
-  // The node decides with whitened-hog and shows one report method beside it (all five cost ~45 ms
-  // a frame); rgbd-eval keeps DetectorOptions' five for Table 1. config/hog-detector.yaml says the same.
-  detector_options.methods = {"whitened-hog", "multi-scale"};
+  rgbd::DetectorOptions detector_options = rgbd::nodeDetectorOptions();
   rgbd::addDetectorOptions(app, detector_options);
   rgbd::DetectorNodeOptions options;
   rgbd::addDetectorNodeOptions(app, options);

@@ -69,8 +69,7 @@ std::vector<RgbdFrame> readFrames(const std::string& uri, int frames) {
 
 std::unique_ptr<HogDetector> nodeDetector(const std::string& config_dir) {
   CLI::App app("hog-detector config");
-  DetectorOptions options;
-  options.methods = {"whitened-hog", "multi-scale"};  // the node's defaults (hog-detector's main)
+  DetectorOptions options = nodeDetectorOptions();
   addDetectorOptions(app, options);
   DetectorNodeOptions node_options;  // read so that the node's keys of the file parse; not used here
   addDetectorNodeOptions(app, node_options);

@@ -186,7 +186,7 @@ cv::Mat fullResolutionLabels(const Segmentation& s, const cv::Mat& depth) {
     const uint16_t* l1 = s.labels.ptr<uint16_t>(r1);
     const uint16_t* d = has_depth ? depth.ptr<uint16_t>(v) : nullptr;
     const bool row1_in = guided && r1 * step < depth.rows;
-    const uint16_t* d0 = guided ? depth.ptr<uint16_t>(std::min(r0 * step, depth.rows - 1)) : nullptr;
+    const uint16_t* d0 = guided ? depth.ptr<uint16_t>(r0 * step) : nullptr;  // r0 * step <= v
     const uint16_t* d1 = row1_in ? depth.ptr<uint16_t>(r1 * step) : nullptr;
     uint16_t* dst = full.ptr<uint16_t>(v);
     for (int u = 0; u < s.frame_width; ++u) {

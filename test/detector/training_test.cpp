@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "rgbd/training/combiner_fit.hpp"
 #include "rgbd/training/sources.hpp"
 #include "rgbd/training/trainer.hpp"
+#include "test_images.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -213,6 +215,98 @@ TEST(Training, RealPhotosArePositivesAndColour) {
   trainer.buildTemplates();
   EXPECT_EQ(trainer.counts().real_positives, 34);
   EXPECT_EQ(trainer.counts().generated_positives, 0);
+}
+
+rgbd::Segment segmentAt(int id, cv::Rect box) {
+  rgbd::Segment s;
+  s.id = id;
+  s.bbox = box;
+  s.num_points = box.area();
+  return s;
+}
+
+cv::Mat withNoise(cv::Mat img, unsigned seed) {
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::theRNG().state = seed;
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(8));
+  cv::add(img, noise, img);
+  return img;
+}
+
+// The logistic HOG term learns one object (a fixed texture, pasted at several sizes with fresh noise)
+// against the clutter segments of other frames (other textures). On new pastes and new clutter it
+// ranks every paste above every clutter segment, and the clutter it learned against has z mean 0, sd 1.
+TEST(Training, LogisticTemplateTellsTheObjectFromClutter) {
+  namespace dt = rgbd::detector_test;
+  t::TrainerOptions o;
+  o.hog_term = "logistic";
+  o.clusters = o.real_clusters = 0;
+  o.margin_cells = 0;
+  o.box_scales = {1.0};
+  t::Trainer trainer(o);
+  const cv::Mat object = dt::texturedImage({72, 96}, 11);
+  auto scene = [&](unsigned seed, const cv::Rect& at, const cv::Rect& clutter) {
+    cv::Mat img = dt::smoothBackground({320, 240});
+    cv::Mat pasted;
+    cv::resize(object, pasted, at.size(), 0, 0, cv::INTER_AREA);
+    pasted.copyTo(img(at));
+    dt::texturedImage(clutter.size(), 100 + seed).copyTo(img(clutter));
+    return withNoise(img, seed);
+  };
+  std::vector<cv::Rect> train_clutter;
+  rgbd::Segmentation seg;
+  for (unsigned i = 0; i < 24; ++i) {
+    const cv::Rect at(20 + 4 * (i % 5), 30, 48 + 4 * (i % 6), 64 + 4 * (i % 6));
+    const cv::Rect clutter(170 + 3 * (i % 4), 40 + 5 * (i % 3), 60 + 4 * (i % 5), 80);
+    const cv::Mat img = scene(i, at, clutter);
+    trainer.addBackground(img);
+    trainer.addPositives(img, {at}, true, true);
+    seg.segments = {segmentAt(1, at), segmentAt(2, clutter)};
+    trainer.addNegatives(img, seg, {at});  // the object's own segment is not a negative
+    train_clutter.push_back(clutter);
+  }
+  EXPECT_EQ(trainer.negatives(), 24);
+  trainer.buildTemplates();
+  ASSERT_EQ(trainer.model().templates.size(), 1u);
+  EXPECT_EQ(trainer.model().templates[0].name.rfind("logistic: 48 positive and 24 negative windows", 0), 0u)
+      << trainer.model().templates[0].name;
+  const rgbd::whitened::Scorer scorer(trainer.model(), rgbd::whitened::kHogTerm);
+  double sum = 0, sum2 = 0;
+  for (unsigned i = 0; i < 24; ++i) {
+    const cv::Mat img = scene(i, cv::Rect(20 + 4 * (i % 5), 30, 48 + 4 * (i % 6), 64 + 4 * (i % 6)), train_clutter[i]);
+    const double z = scorer.hogTerm(img, train_clutter[i]).hog;
+    sum += z, sum2 += z * z;
+  }
+  // (within the rounding of the scorer's float dot products: w.x is ~100 sd of the clutter from 0)
+  EXPECT_NEAR(sum / 24, 0.0, 0.02);
+  EXPECT_NEAR(std::sqrt(sum2 / 24 - (sum / 24) * (sum / 24)), 1.0, 0.02);
+  double lowest_object = 1e9, highest_clutter = -1e9;
+  for (unsigned i = 50; i < 62; ++i) {
+    const cv::Rect at(30 + 2 * (i % 7), 40, 52 + 5 * (i % 5), 70 + 5 * (i % 5)), clutter(180, 50, 70, 90);
+    const cv::Mat img = scene(i, at, clutter);
+    lowest_object = std::min(lowest_object, static_cast<double>(scorer.hogTerm(img, at).hog));
+    highest_clutter = std::max(highest_clutter, static_cast<double>(scorer.hogTerm(img, clutter).hog));
+  }
+  EXPECT_GT(lowest_object, highest_clutter);
+  EXPECT_GT(lowest_object, 3.0);  // several sd of the clutter above its mean
+}
+
+TEST(Training, LogisticTemplateNeedsNegatives) {
+  t::TrainerOptions o;
+  o.hog_term = "logistic";
+  o.clusters = o.real_clusters = 0;
+  t::Trainer trainer(o);
+  const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 3);
+  trainer.addBackground(img);
+  trainer.addPositives(img, {cv::Rect(10, 10, 64, 64)}, true);
+  try {
+    trainer.buildTemplates();
+    FAIL() << "no negatives, no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("1 positive and 0 negative windows"), std::string::npos) << e.what();
+  }
+  o.hog_term = "svm";
+  EXPECT_THROW(t::Trainer{o}, std::invalid_argument);
 }
 
 }  // namespace

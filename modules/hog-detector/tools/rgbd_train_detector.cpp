@@ -29,7 +29,7 @@ struct Config {
   bool split_instances = false;
   std::string split_config, data_dir;
   int frames = 8, background_every = 8;
-  bool generated_templates = true, bagless_copies = true;
+  bool generated_templates = true, bagless_copies = true, generated_negatives = false;
   t::TrainerOptions trainer;
   rgbd::FrameSegmenterOptions segmenter;
   std::string evaluate_model, evaluate_terms = "hog,shape,colour";
@@ -122,6 +122,19 @@ void addModelOptions(CLI::App& app, Config& c) {
                  "Gaussian blur (pixels of the 64-px canonical window) before every HOG of the model (0 = none)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 8.0));
+  app.add_option("--hog-term", o.hog_term,
+                 "The HOG term's templates: lda (k-means centres of the positives, whitened by the background "
+                 "statistics) or logistic (one template learned against the segments of the --real-templates and "
+                 "--real-background frames that are not the object: real clutter)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lda", "logistic"}));
+  app.add_flag("--generated-negatives,!--no-generated-negatives", c.generated_negatives,
+               "--hog-term logistic: also the segments of the generated template frames that are not a bag as "
+               "negatives (the rooms' clutter)")
+      ->capture_default_str();
+  app.add_option("--hog-ridge", o.hog_ridge, "--hog-term logistic: ridge on the template's weights")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--lambda", o.lambda_factor, "Regulariser: lambda = this x the mean variance of a HOG value")
       ->capture_default_str();
   app.add_option("--max-fp-rate", o.objective.max_fp_rate,
@@ -192,16 +205,20 @@ void addEvaluateOptions(CLI::App& app, Config& c) {
 }
 
 // First pass over every source: background statistics and positives; then the templates.
-void firstPass(t::Trainer& trainer, const Config& c, const t::GeneratedScenes& scenes, nlohmann::json& record) {
-  if (!scenes.seeds.empty()) t::addGeneratedTemplateFrames(trainer, scenes, c.background_every);
+void firstPass(t::Trainer& trainer, const Config& c, const t::GeneratedScenes& scenes, rgbd::FrameSegmenter& segmenter,
+               nlohmann::json& record) {
+  // The logistic HOG term learns against the real frames' own segments.
+  rgbd::FrameSegmenter* negatives = c.trainer.hog_term == "logistic" ? &segmenter : nullptr;
+  if (!scenes.seeds.empty())
+    t::addGeneratedTemplateFrames(trainer, scenes, c.background_every, c.generated_negatives ? negatives : nullptr);
   for (const std::string& dir : c.background_dirs) {
     const rgbd::SequenceFolder seq = rgbd::SequenceFolder::open(dir);
     for (size_t i = 0; i < seq.size(); ++i) trainer.addBackground(seq.load(i).color);
   }
   for (const std::string& dir : c.real_template_dirs)
-    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, true);
+    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, true, true, negatives);
   for (const std::string& dir : c.real_background_dirs)
-    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, false, false);
+    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderTemplateFrames(trainer, seq, false, false, negatives);
   if (!c.split_config.empty()) {
     if (c.split_instances)
       record["backpack_photos"] = t::addPhotoPositives(trainer, t::trainInstances(c.split_config, c.data_dir));
@@ -229,11 +246,13 @@ int train(const Config& c) {
   if (options.combiner == "forest")  // (logistic models keep the record they had before the forest)
     record["forest"] = {{"trees", options.forest.forest.trees}, {"max_depth", options.forest.forest.max_depth},
                         {"min_leaf", options.forest.forest.min_leaf}, {"folds", options.forest.folds}};
-  firstPass(trainer, c, {presets, tseeds, c.frames, c.bagless_copies}, record);
+  rgbd::FrameSegmenter segmenter(c.segmenter.load());
+  if (options.hog_term != "lda") record["hog_term"] = {{"kind", options.hog_term}, {"ridge", options.hog_ridge}};
+  firstPass(trainer, c, {presets, tseeds, c.frames, c.bagless_copies}, segmenter, record);
+  if (options.hog_term != "lda") record["hog_term"]["negative_windows"] = trainer.negatives();
   if (!c.real_template_dirs.empty()) record["real_template_dirs"] = c.real_template_dirs;
   if (!c.real_background_dirs.empty()) record["real_background_dirs"] = c.real_background_dirs;
   // Second pass: the calibration frames, segmented as the pipeline does.
-  rgbd::FrameSegmenter segmenter(c.segmenter.load());
   if (!cseeds.empty()) t::addGeneratedCalibrationFrames(trainer, segmenter, {presets, cseeds, c.frames, c.bagless_copies});
   for (const std::string& dir : c.real_calib_dirs)
     for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderCalibrationFrames(trainer, segmenter, seq);

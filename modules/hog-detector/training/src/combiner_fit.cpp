@@ -160,7 +160,7 @@ whitened::GaussianRatio fitRatio(const std::string& name, const std::vector<doub
   return r;
 }
 
-void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta) {
+void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta, double ridge_weight) {
   const int n = static_cast<int>(x.rows()), d = static_cast<int>(x.cols());
   Eigen::MatrixXd a(n, d + 1);
   a << Eigen::VectorXd::Ones(n), x;
@@ -174,7 +174,7 @@ void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::Vect
     const Eigen::VectorXd g = a.transpose() * (cw.array() * (p - y).array()).matrix();
     Eigen::VectorXd wdiag = cw.array() * p.array() * (1 - p.array());
     Eigen::MatrixXd h = a.transpose() * wdiag.asDiagonal() * a;
-    Eigen::VectorXd ridge = Eigen::VectorXd::Constant(d + 1, 1e-2);
+    Eigen::VectorXd ridge = Eigen::VectorXd::Constant(d + 1, ridge_weight);
     ridge[0] = 1e-6;
     h.diagonal() += ridge;
     const Eigen::VectorXd step = h.ldlt().solve(g + (ridge.array() * beta.array()).matrix());

@@ -70,7 +70,8 @@ std::vector<std::string> expandSequenceFolders(const std::string& path) {
   return out;
 }
 
-int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every) {
+int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every,
+                               FrameSegmenter* negatives) {
   int n = 0;
   for (int seed : scenes.seeds)
     for (const std::string& name : scenes.presets) {
@@ -81,6 +82,7 @@ int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, 
         const synth::SynthFrame f = gen.render(i);
         if (n++ % background_every == 0) trainer.addBackground(f.frame.color);
         trainer.addPositives(f.frame.color, boxesOf(f.labels), false);
+        if (negatives) trainer.addNegatives(f.frame.color, negatives->compute(f.frame), boxesOf(f.labels));
       }
     }
   return n;
@@ -111,10 +113,13 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
   return n;
 }
 
-void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives) {
+void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives,
+                             FrameSegmenter* negatives) {
   const SequenceFolder seq = SequenceFolder::open(folder);
   for (size_t i = 0; i < seq.size(); ++i) {
     const RgbdFrame frame = seq.load(i);
+    if (negatives && (positives || seq.labels(i).empty()))
+      trainer.addNegatives(frame.color, negatives->compute(frame), boxesOf(seq.labels(i)));
     if (seq.labels(i).empty())
       trainer.addBackground(frame.color);
     else if (positives)

@@ -27,6 +27,12 @@ std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const 
   return llr;
 }
 
+bool isNegative(const cv::Rect& box, const std::vector<cv::Rect>& labels) {
+  double best_iou = 0;
+  for (const cv::Rect& l : labels) best_iou = std::max(best_iou, boxIou(box, l));
+  return !centreInside(box, labels) && best_iou < 0.1;
+}
+
 Trainer::Trainer(TrainerOptions options)
     : options_(std::move(options)), background_(std::max(1, options_.window_cells - 2)) {
   if (options_.window_cells < 3 || options_.window_cells > 12)
@@ -34,6 +40,9 @@ Trainer::Trainer(TrainerOptions options)
   if (options_.margin_cells < 0 || options_.margin_cells > 4)
     throw std::invalid_argument("margin_cells must be 0..4, got " + std::to_string(options_.margin_cells));
   if (options_.box_scales.empty()) throw std::invalid_argument("box_scales is empty");
+  if (options_.hog_term != "lda" && options_.hog_term != "logistic")
+    throw std::invalid_argument("hog_term must be lda or logistic, got '" + options_.hog_term + "'");
+  if (!(options_.hog_ridge > 0)) throw std::invalid_argument("hog_ridge must be > 0");
   model_.window_cells = options_.window_cells;
   model_.margin_cells = options_.margin_cells;
   model_.box_scales = options_.box_scales;
@@ -79,6 +88,17 @@ void Trainer::addPhotoTemplate(const Prototype& photo, const std::string& name) 
   photo_templates_.emplace_back(name, w::windowVector(grid, mc, mc, model_.blocksPerSide()));
 }
 
+void Trainer::addNegatives(const cv::Mat& color, const Segmentation& seg, const std::vector<cv::Rect>& labels) {
+  const int mc = options_.margin_cells;
+  const cv::Rect image(0, 0, color.cols, color.rows);
+  for (const Segment& s : seg.segments) {
+    const cv::Rect box = s.bbox & image;
+    if (std::min(box.width, box.height) < options_.min_segment_side || !isNegative(box, labels)) continue;
+    const auto grid = w::canonicalGrid(extractor_, color, box, options_.window_cells, mc, model_.blur_sigma);
+    if (!grid.empty()) negative_windows_.push_back(w::windowVector(grid, mc, mc, model_.blocksPerSide()));
+  }
+}
+
 void Trainer::addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) {
   const Eigen::VectorXd wv = llt_.solve(mu_pos - mu_bg_);
   w::Template t;
@@ -119,6 +139,42 @@ void Trainer::addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, in
   }
 }
 
+// One template that tells the positives from real clutter: a logistic regression on the window
+// descriptors, rescaled so that the negatives' scores have mean 0 and sd 1 (z as for LDA).
+void Trainer::addLogisticTemplate() {
+  std::vector<const Eigen::VectorXf*> pos;
+  for (const auto* pool : {&generated_pos_, &real_pos_})
+    for (const auto& v : *pool) pos.push_back(&v);
+  for (const auto& pt : photo_templates_) pos.push_back(&pt.second);
+  if (pos.empty() || negative_windows_.size() < 10)
+    throw std::runtime_error("hog term 'logistic': " + std::to_string(pos.size()) + " positive and " +
+                             std::to_string(negative_windows_.size()) +
+                             " negative windows; it needs positives and >= 10 negatives (segments of real frames: "
+                             "--real-templates)");
+  const int n = static_cast<int>(pos.size() + negative_windows_.size()), d = model_.descriptorLength();
+  Eigen::MatrixXd x(n, d);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  for (size_t i = 0; i < pos.size(); ++i) x.row(i) = pos[i]->cast<double>().transpose(), y[i] = 1;
+  for (size_t i = 0; i < negative_windows_.size(); ++i)
+    x.row(pos.size() + i) = negative_windows_[i].cast<double>().transpose();
+  Eigen::VectorXd beta;
+  fitLogistic(x, y, beta, options_.hog_ridge);
+  const Eigen::VectorXd wv = beta.tail(d);
+  const Eigen::VectorXd neg_scores = x.bottomRows(negative_windows_.size()) * wv;
+  const double mean = neg_scores.mean();
+  const double sd = std::sqrt(std::max((neg_scores.array() - mean).square().mean(), 1e-12));
+  w::Template t;
+  char name[128];
+  std::snprintf(name, sizeof name, "logistic: %zu positive and %zu negative windows, ridge %g", pos.size(),
+                negative_windows_.size(), options_.hog_ridge);
+  t.name = name;
+  t.w = wv.cast<float>();
+  t.offset = static_cast<float>(mean);
+  t.norm = static_cast<float>(sd);
+  t.examples = static_cast<int>(pos.size());
+  model_.templates.push_back(std::move(t));
+}
+
 void Trainer::buildTemplates() {
   if (templates_built_) throw std::logic_error("buildTemplates() called twice");
   background_.finish();
@@ -144,10 +200,14 @@ void Trainer::buildTemplates() {
                es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), model_.lambda);
   model_.background_mean = background_.mean();
   model_.background_cov0 = background_.gamma(0, 0);
-  if (options_.clusters > 0) addClusteredTemplates(generated_pos_, options_.clusters, "generated");
-  for (const auto& [name, v] : photo_templates_) addTemplate(name, v.cast<double>(), 1);
-  if (options_.real_clusters > 0 && !real_pos_.empty())
-    addClusteredTemplates(real_pos_, options_.real_clusters, "real");
+  if (options_.hog_term == "logistic") {
+    addLogisticTemplate();
+  } else {
+    if (options_.clusters > 0) addClusteredTemplates(generated_pos_, options_.clusters, "generated");
+    for (const auto& [name, v] : photo_templates_) addTemplate(name, v.cast<double>(), 1);
+    if (options_.real_clusters > 0 && !real_pos_.empty())
+      addClusteredTemplates(real_pos_, options_.real_clusters, "real");
+  }
   if (model_.templates.empty()) throw std::runtime_error("no templates: no positives and no photos");
   for (const auto& t : model_.templates) spdlog::info("template {} (norm {:.2f})", t.name, t.norm);
   counts_.generated_positives = static_cast<int>(generated_pos_.size());
@@ -188,7 +248,7 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     double best_iou = 0;
     for (const cv::Rect& l : labels) best_iou = std::max(best_iou, boxIou(sg.bbox, l));
     smp.positive = centreInside(sg.bbox, labels) && best_iou >= 0.3;
-    smp.negative = !centreInside(sg.bbox, labels) && best_iou < 0.1;
+    smp.negative = isNegative(sg.bbox, labels);
     smp.shape_features = w::shapeFeatures(sg);
     smp.hist = hists[k];
     smp.segment = w::describe(s, sg);

@@ -74,9 +74,10 @@ Direction chooseDirection(const std::vector<double>& ws, const std::vector<doubl
 /// from, from + step, ... up to `to` (inclusive, within 1e-9).
 std::vector<double> grid(double from, double to, double step);
 
-/// Class-balanced logistic regression by Newton's method (ridge 1e-2 on the weights):
+/// Class-balanced logistic regression by Newton's method: minimises the class-weighted log loss
+/// (each class weighs n / 2 in all) + ridge / 2 |weights|^2 (the bias unpenalised):
 /// beta = (bias, weights of x's columns).
-void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta);
+void fitLogistic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd& beta, double ridge = 1e-2);
 
 /// Gaussian ratio of a feature's finite values (sd floored at 0.05, clamp 5).
 whitened::GaussianRatio fitRatio(const std::string& name, const std::vector<double>& pos,

@@ -24,7 +24,9 @@ struct GeneratedScenes {
 
 /// First pass over generated scenes: background from every `background_every`-th frame, bag boxes
 /// as generated positives. Returns the frames rendered.
-int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every);
+/// With `negatives`, also each frame's segments that are not a bag as negative windows (the rooms' clutter).
+int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every,
+                               FrameSegmenter* negatives = nullptr);
 /// Second pass over generated scenes. Returns the frames added.
 int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes);
 
@@ -34,7 +36,10 @@ std::vector<std::string> expandSequenceFolders(const std::string& path);
 
 /// First pass over a sequence folder: frames without a label feed the background statistics
 /// (real backgrounds), labelled boxes are real positives (mirrored too when `flip`) when `positives`.
-void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives = true);
+/// With `negatives` (hog term "logistic"), every frame is also segmented as the pipeline does and
+/// its segments that are not the object become negative windows (Trainer::addNegatives).
+void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives = true,
+                             FrameSegmenter* negatives = nullptr);
 /// Second pass over a sequence folder (real frames). Returns the frames added.
 int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder);
 

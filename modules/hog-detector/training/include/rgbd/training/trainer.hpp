@@ -5,7 +5,9 @@
 //   first pass:  background frames give the HOG block mean and stationary autocovariance;
 //                labelled boxes give positive windows (generated and real kept apart);
 //   templates:   LDA templates w = (Sigma + lambda I)^-1 (mu_pos - mu_bg), mu_pos the k-means
-//                centres of each pool of positives, plus one per photo;
+//                centres of each pool of positives, plus one per photo; or (hog_term "logistic")
+//                one template learned against the windows of real segments that are not the
+//                object (addNegatives): real clutter, not the average background window;
 //   second pass: calibration frames, segmented as the pipeline does, labelled by their boxes,
 //                give every segment's HOG term, shape features and colour histogram;
 //   third pass:  the shape and colour terms, then one combiner and threshold per subset of
@@ -44,6 +46,12 @@ struct TrainerOptions {
   /// Extra weight of colour pixels from photo masks (addColourExamples) against segment pixels.
   double photo_colour_weight = 1.0;
   ThresholdObjective objective;
+  /// The HOG term's templates: "lda" (k-means centres of the positives, whitened by the background
+  /// statistics) or "logistic" (one template: a class-balanced logistic regression of every positive
+  /// window against the negative windows of addNegatives(), ridge hog_ridge on the weights; its z is
+  /// in standard deviations of those negatives, their mean at 0).
+  std::string hog_term = "lda";
+  double hog_ridge = 100.0;
   /// The combiner: "logistic" (the weighted sum of the terms) or "forest" (segment_forest.hpp;
   /// its threshold on held-out predictions by scene).
   std::string combiner = "logistic";
@@ -72,6 +80,11 @@ class Trainer {
   void addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip = false);
   /// One template from a photo (the whole image is the object), after the clustered ones.
   void addPhotoTemplate(const Prototype& photo, const std::string& name);
+  /// Negative windows (hog_term "logistic"): the box of every segment of a real frame that is not
+  /// the object (its box centre outside every label and IoU < 0.1 with each, as the calibration's
+  /// negatives), at box scale 1.
+  void addNegatives(const cv::Mat& color, const Segmentation& segmentation, const std::vector<cv::Rect>& labels);
+  int negatives() const { return static_cast<int>(negative_windows_.size()); }
 
   // ---- templates; needs the first pass. Throws std::runtime_error when a pool is too small.
   void buildTemplates();
@@ -92,6 +105,8 @@ class Trainer {
   whitened::Model finish(nlohmann::json record);
 
   const TrainerCounts& counts() const { return counts_; }
+  /// The model so far (after buildTemplates(): its templates, and a HOG-only combiner).
+  const whitened::Model& model() const { return model_; }
   /// Calibration frames added so far.
   int calibrationFrames() const { return static_cast<int>(frames_.size()); }
 
@@ -103,6 +118,7 @@ class Trainer {
   whitened::Combiner withThreshold(whitened::Combiner cb, const ThresholdChoice& best, nlohmann::json& subsets) const;
   void addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples);
   void addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind);
+  void addLogisticTemplate();
 
   TrainerOptions options_;
   whitened::Model model_;
@@ -112,6 +128,7 @@ class Trainer {
   std::vector<Eigen::VectorXf> generated_pos_, real_pos_;
   std::vector<double> generated_aspect_, generated_light_, real_aspect_, real_light_;
   std::vector<std::pair<std::string, Eigen::VectorXf>> photo_templates_;
+  std::vector<Eigen::VectorXf> negative_windows_;
   // templates
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd mu_bg_;
@@ -124,6 +141,9 @@ class Trainer {
   std::vector<double> photo_colour_;
   TrainerCounts counts_;
 };
+
+/// A segment box that is not the object: its centre outside every label and IoU < 0.1 with each.
+bool isNegative(const cv::Rect& box, const std::vector<cv::Rect>& labels);
 
 /// log P(bin | bag) - log P(bin | other) from Laplace-smoothed (+1) bin counts.
 std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const std::vector<double>& other_counts);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -71,7 +72,13 @@ int main(int argc, char** argv) {
   app.add_option("--print-period", print_period, "Seconds between status tables (0 = none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--summary", summary_file, "Write the final statuses and restarts as JSON");
+  std::string age_channel = "RGBD_DETECTIONS";
+  app.add_option("--summary", summary_file,
+                 "Write the final statuses, restarts and the age channel's counts and age percentiles as JSON");
+  app.add_option("--age-channel", age_channel,
+                 "Also watch this channel: its messages' age at receipt (now - the capture time they carry), p50 / "
+                 "p95 / p99 in the summary ('' = none)")
+      ->capture_default_str();
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
 
   launcher::PipelineConfig config;
@@ -103,6 +110,7 @@ int main(int argc, char** argv) {
     monitor::ChannelMonitor statuses;
     StatusHandler handler{&statuses};
     node.lcm().subscribe(node_options.status_channel, &StatusHandler::handle, &handler);
+    if (!age_channel.empty()) node.lcm().subscribe(age_channel, &StatusHandler::handle, &handler);
 
     launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(argv[0]),
                                     {"LCM_DEFAULT_URL=" + url});
@@ -141,6 +149,19 @@ int main(int argc, char** argv) {
     for (const auto& p : supervisor.processes()) {
       summary["restarts"][p.spec.name] = p.restarts;
       std::cout << "  " << p.spec.name << ": " << p.last_exit << ", restarts " << p.restarts << std::endl;
+    }
+    if (!age_channel.empty() && summary["channels"].contains(age_channel)) {
+      const auto& c = summary["channels"][age_channel];
+      std::cout << "  " << age_channel << ": " << c["received"] << " messages, seq " << c["seq_first"] << ".."
+                << c["seq_last"] << " (" << c["seq_gaps"] << " missing)";
+      if (c.contains("age_ms")) {
+        char ages[128];
+        std::snprintf(ages, sizeof ages, ", age at receipt p50 / p95 / p99 %.1f / %.1f / %.1f ms",
+                      c["age_ms"]["p50"].get<double>(), c["age_ms"]["p95"].get<double>(),
+                      c["age_ms"]["p99"].get<double>());
+        std::cout << ages;
+      }
+      std::cout << std::endl;
     }
     if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
     if (failed) return 1;

@@ -3,7 +3,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "rgbd/detection_list_t.hpp"
 #include "rgbd/launcher/pipeline_config.hpp"
+#include "rgbd/monitor/channel_monitor.hpp"
 #include "test_support.hpp"
 
 using namespace rgbd;
@@ -78,6 +80,59 @@ TEST(Launcher, RestartsAModuleKilledWithSignal9) {
   EXPECT_EQ(s["restarts"]["lcm-logger"].get<int>(), 0);
   // The restarted monitor sends heartbeats again.
   EXPECT_NE(r.output.find("rgbd-monitor"), std::string::npos) << r.output;
+}
+
+// The summary's age percentiles: 100 detection lists received 1..100 ms after their capture time
+// give p50 50 ms, p95 95, p99 99, max 100 (nearest rank); a rejected message adds no age.
+TEST(ChannelMonitor, AgePercentilesOfADataChannel) {
+  monitor::ChannelMonitor m;
+  const int64_t t0 = 1'700'000'000'000'000;
+  for (int k = 1; k <= 100; ++k) {
+    detection_list_t d{};
+    d.utime = t0 + k * 33'000;
+    d.seq = k;
+    d.best = -1;
+    d.num_detections = 0;
+    std::vector<uint8_t> buf(d.getEncodedSize());
+    d.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    m.add("RGBD_DETECTIONS", buf.data(), buf.size(), d.utime + k * 1000);
+  }
+  const uint8_t junk[12] = {1, 2, 3};
+  m.add("RGBD_DETECTIONS", junk, sizeof junk, t0);
+  const auto s = m.summary()["channels"]["RGBD_DETECTIONS"];
+  EXPECT_EQ(s["rejected"].get<int>(), 1);
+  ASSERT_TRUE(s.contains("age_ms")) << s.dump();
+  EXPECT_DOUBLE_EQ(s["age_ms"]["p50"].get<double>(), 50.0);
+  EXPECT_DOUBLE_EQ(s["age_ms"]["p95"].get<double>(), 95.0);
+  EXPECT_DOUBLE_EQ(s["age_ms"]["p99"].get<double>(), 99.0);
+  EXPECT_DOUBLE_EQ(s["age_ms"]["max"].get<double>(), 100.0);
+  EXPECT_EQ(s["age_ms"]["messages"].get<int>(), 100);
+  EXPECT_EQ(monitor::percentile({}, 99), 0);
+  EXPECT_EQ(monitor::percentile({7}, 0), 7);
+}
+
+// The launcher's summary has the age channel's percentiles: test frames published on one host
+// arrive within a second of the capture time they carry.
+TEST(Launcher, SummaryHasTheAgeChannelsPercentiles) {
+  RGBD_REQUIRE_NETNS();
+  test::TempDir dir;
+  const auto pipeline = writeFile(
+      dir, "pipeline.yaml",
+      "log_dir: " + dir.str() + "/logs\nmodules:\n"
+      "  - name: publisher\n    command: [rgbd-test-publisher, --channel, AGE_TEST, --count, '1000', --rate, '30', "
+      "--width, '64', --height, '48']\n");
+  const std::string summary = dir.str() + "/summary.json";
+  const test::CommandResult r =
+      test::runShell(test::binDir() + "/rgbd-launch " + pipeline + " --private-network yes --duration 3 " +
+                     "--print-period 0 --age-channel AGE_TEST --summary " + summary + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = nlohmann::json::parse(test::readFile(summary));
+  ASSERT_TRUE(s["channels"].contains("AGE_TEST")) << s.dump(2);
+  const auto& age = s["channels"]["AGE_TEST"]["age_ms"];
+  EXPECT_GE(age["messages"].get<int>(), 30) << s.dump(2);
+  EXPECT_GT(age["p99"].get<double>(), 0.0) << s.dump(2);
+  EXPECT_LT(age["p99"].get<double>(), 1000.0) << s.dump(2);
+  EXPECT_LE(age["p50"].get<double>(), age["p99"].get<double>());
 }
 
 TEST(Launcher, MissingProgramStopsAtStartWithAReason) {

@@ -1,5 +1,7 @@
 #include "rgbd/monitor/channel_monitor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "rgbd/message_validation.hpp"
@@ -16,6 +18,14 @@ int64_t fingerprint(const void* data, size_t size) {
 }
 
 }  // namespace
+
+int64_t percentile(std::vector<int64_t> values, double p) {
+  if (values.empty()) return 0;
+  const size_t rank = static_cast<size_t>(std::ceil(std::clamp(p, 0.0, 100.0) / 100.0 * values.size()));
+  const size_t k = rank == 0 ? 0 : rank - 1;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
 
 void ChannelMonitor::noteSeq(ChannelStats& c, int64_t seq) {
   if (c.seq_first < 0) c.seq_first = seq;
@@ -40,6 +50,7 @@ void ChannelMonitor::add(const std::string& channel, const void* data, size_t si
       modules_[msg.module + "@" + msg.host] = msg;
     } else {
       noteSeq(c, msg.seq);
+      if (msg.utime > 0 && c.ages_us.size() < kMaxAges) c.ages_us.push_back(recv_utime - msg.utime);
     }
   };
   if (h == frame_t::getHash()) check(frame_t{}, "rgbd.frame_t");
@@ -108,6 +119,11 @@ nlohmann::json ChannelMonitor::summary() const {
                            {"seq_first", c.seq_first},
                            {"seq_last", c.seq_last},
                            {"seq_gaps", c.seq_gaps}};
+    if (!c.ages_us.empty())
+      j["channels"][name]["age_ms"] = {{"p50", percentile(c.ages_us, 50) / 1e3}, {"p95", percentile(c.ages_us, 95) / 1e3},
+                                       {"p99", percentile(c.ages_us, 99) / 1e3},
+                                       {"max", *std::max_element(c.ages_us.begin(), c.ages_us.end()) / 1e3},
+                                       {"messages", c.ages_us.size()}};
   }
   j["modules"] = nlohmann::json::object();
   for (const auto& [key, s] : modules_)

@@ -7,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "rgbd/status_t.hpp"
 
@@ -20,11 +21,18 @@ struct ChannelStats {
   int64_t bytes = 0;
   int64_t first_utime = 0, last_utime = 0;  ///< receive times, microseconds
   int64_t seq_first = -1, seq_last = -1, seq_gaps = 0;
+  /// Per valid data message, its age at receipt: receive time - the utime it carries (the
+  /// capture time of its source frame), microseconds; the first kMaxAges are kept.
+  std::vector<int64_t> ages_us;
 };
+
+/// The p-th percentile (0-100, nearest rank) of `values` (copied); 0 when empty.
+int64_t percentile(std::vector<int64_t> values, double p);
 
 class ChannelMonitor {
  public:
   static constexpr size_t kMaxReasons = 20;
+  static constexpr size_t kMaxAges = 1 << 20;  ///< ~10 hours of one channel at 30 Hz
 
   /// Classifies, decodes and validates one message received at `recv_utime`.
   void add(const std::string& channel, const void* data, size_t size, int64_t recv_utime);
@@ -36,6 +44,8 @@ class ChannelMonitor {
   /// A fixed-width table of the channels, and one line per module heartbeat.
   std::string table() const;
   static std::string statusLine(const status_t& s);
+  /// Per channel its counts, rate, sequence gaps and, for data messages, `age_ms`: the p50, p95,
+  /// p99 and max of their age at receipt (same-host clocks); per module its last heartbeat.
   nlohmann::json summary() const;
 
  private:

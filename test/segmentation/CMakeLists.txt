@@ -10,3 +10,7 @@ rgbd_add_test(NAME segmentation_test
   LIBS rgbd_pipeline PkgConfig::LCM
   LABELS segmentation
   TIMEOUT 120)
+if(TARGET rgbd_synth)
+  rgbd_add_test(NAME segmentation_generated_test SOURCES leaning_bag_test.cpp
+    LIBS rgbd_pipeline rgbd_synth LABELS segmentation TIMEOUT 120)
+endif()

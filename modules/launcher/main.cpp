@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
                  "Write the final statuses, restarts and the age channel's counts and age percentiles as JSON");
   app.add_option("--age-channel", age_channel,
                  "Also watch this channel: its messages' age at receipt (now - the capture time they carry), p50 / "
-                 "p95 / p99 in the summary ('' = none)")
+                 "p95 / p99 in the summary, after the channel's first 2 s and over all ('' = none)")
       ->capture_default_str();
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
 
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
                 << c["seq_last"] << " (" << c["seq_gaps"] << " missing)";
       if (c.contains("age_ms")) {
         char ages[128];
-        std::snprintf(ages, sizeof ages, ", age at receipt p50 / p95 / p99 %.1f / %.1f / %.1f ms",
+        std::snprintf(ages, sizeof ages, ", age at receipt after its first 2 s p50 / p95 / p99 %.1f / %.1f / %.1f ms",
                       c["age_ms"]["p50"].get<double>(), c["age_ms"]["p95"].get<double>(),
                       c["age_ms"]["p99"].get<double>());
         std::cout << ages;

@@ -82,19 +82,31 @@ TEST(Launcher, RestartsAModuleKilledWithSignal9) {
   EXPECT_NE(r.output.find("rgbd-monitor"), std::string::npos) << r.output;
 }
 
-// The summary's age percentiles: 100 detection lists received 1..100 ms after their capture time
-// give p50 50 ms, p95 95, p99 99, max 100 (nearest rank); a rejected message adds no age.
+// The summary's age percentiles: after 10 lists in the first 2 s (warm-up, 500 ms old), 100
+// detection lists received 1..100 ms after their capture time give p50 50 ms, p95 95, p99 99,
+// max 100 (nearest rank); over all 110 the max is 500; a rejected message adds no age.
 TEST(ChannelMonitor, AgePercentilesOfADataChannel) {
   monitor::ChannelMonitor m;
   const int64_t t0 = 1'700'000'000'000'000;
-  for (int k = 1; k <= 100; ++k) {
-    detection_list_t d{};
-    d.utime = t0 + k * 33'000;
-    d.seq = k;
-    d.best = -1;
-    d.num_detections = 0;
+  auto encoded = [](const detection_list_t& d) {
     std::vector<uint8_t> buf(d.getEncodedSize());
     d.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    return buf;
+  };
+  for (int k = 0; k < 10; ++k) {
+    detection_list_t d{};
+    d.utime = t0 + k * 100'000;
+    d.seq = k;
+    d.best = -1;
+    const auto buf = encoded(d);
+    m.add("RGBD_DETECTIONS", buf.data(), buf.size(), d.utime + 500'000);
+  }
+  for (int k = 1; k <= 100; ++k) {
+    detection_list_t d{};
+    d.utime = t0 + 3'000'000 + k * 33'000;
+    d.seq = 10 + k;
+    d.best = -1;
+    const auto buf = encoded(d);
     m.add("RGBD_DETECTIONS", buf.data(), buf.size(), d.utime + k * 1000);
   }
   const uint8_t junk[12] = {1, 2, 3};
@@ -107,6 +119,8 @@ TEST(ChannelMonitor, AgePercentilesOfADataChannel) {
   EXPECT_DOUBLE_EQ(s["age_ms"]["p99"].get<double>(), 99.0);
   EXPECT_DOUBLE_EQ(s["age_ms"]["max"].get<double>(), 100.0);
   EXPECT_EQ(s["age_ms"]["messages"].get<int>(), 100);
+  EXPECT_EQ(s["age_ms_all"]["messages"].get<int>(), 110);
+  EXPECT_DOUBLE_EQ(s["age_ms_all"]["max"].get<double>(), 500.0);
   EXPECT_EQ(monitor::percentile({}, 99), 0);
   EXPECT_EQ(monitor::percentile({7}, 0), 7);
 }
@@ -123,13 +137,14 @@ TEST(Launcher, SummaryHasTheAgeChannelsPercentiles) {
       "--width, '64', --height, '48']\n");
   const std::string summary = dir.str() + "/summary.json";
   const test::CommandResult r =
-      test::runShell(test::binDir() + "/rgbd-launch " + pipeline + " --private-network yes --duration 3 " +
+      test::runShell(test::binDir() + "/rgbd-launch " + pipeline + " --private-network yes --duration 4 " +
                      "--print-period 0 --age-channel AGE_TEST --summary " + summary + " 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = nlohmann::json::parse(test::readFile(summary));
   ASSERT_TRUE(s["channels"].contains("AGE_TEST")) << s.dump(2);
   const auto& age = s["channels"]["AGE_TEST"]["age_ms"];
-  EXPECT_GE(age["messages"].get<int>(), 30) << s.dump(2);
+  EXPECT_GE(age["messages"].get<int>(), 20) << s.dump(2);  // ~1.5 s after the 2 s of warm-up
+  EXPECT_GT(s["channels"]["AGE_TEST"]["age_ms_all"]["messages"].get<int>(), age["messages"].get<int>()) << s.dump(2);
   EXPECT_GT(age["p99"].get<double>(), 0.0) << s.dump(2);
   EXPECT_LT(age["p99"].get<double>(), 1000.0) << s.dump(2);
   EXPECT_LE(age["p50"].get<double>(), age["p99"].get<double>());

@@ -50,7 +50,10 @@ void ChannelMonitor::add(const std::string& channel, const void* data, size_t si
       modules_[msg.module + "@" + msg.host] = msg;
     } else {
       noteSeq(c, msg.seq);
-      if (msg.utime > 0 && c.ages_us.size() < kMaxAges) c.ages_us.push_back(recv_utime - msg.utime);
+      if (msg.utime > 0 && c.ages_us.size() < kMaxAges) {
+        c.ages_us.push_back(recv_utime - msg.utime);
+        if (recv_utime - c.first_utime < kWarmupUs) c.warmup_ages = c.ages_us.size();
+      }
     }
   };
   if (h == frame_t::getHash()) check(frame_t{}, "rgbd.frame_t");
@@ -119,11 +122,15 @@ nlohmann::json ChannelMonitor::summary() const {
                            {"seq_first", c.seq_first},
                            {"seq_last", c.seq_last},
                            {"seq_gaps", c.seq_gaps}};
-    if (!c.ages_us.empty())
-      j["channels"][name]["age_ms"] = {{"p50", percentile(c.ages_us, 50) / 1e3}, {"p95", percentile(c.ages_us, 95) / 1e3},
-                                       {"p99", percentile(c.ages_us, 99) / 1e3},
-                                       {"max", *std::max_element(c.ages_us.begin(), c.ages_us.end()) / 1e3},
-                                       {"messages", c.ages_us.size()}};
+    auto ages = [](const std::vector<int64_t>& a) {
+      return nlohmann::json{{"p50", percentile(a, 50) / 1e3}, {"p95", percentile(a, 95) / 1e3},
+                            {"p99", percentile(a, 99) / 1e3}, {"max", *std::max_element(a.begin(), a.end()) / 1e3},
+                            {"messages", a.size()}};
+    };
+    if (!c.ages_us.empty()) j["channels"][name]["age_ms_all"] = ages(c.ages_us);
+    if (c.ages_us.size() > c.warmup_ages)
+      j["channels"][name]["age_ms"] =
+          ages(std::vector<int64_t>(c.ages_us.begin() + static_cast<std::ptrdiff_t>(c.warmup_ages), c.ages_us.end()));
   }
   j["modules"] = nlohmann::json::object();
   for (const auto& [key, s] : modules_)

@@ -24,6 +24,8 @@ struct ChannelStats {
   /// Per valid data message, its age at receipt: receive time - the utime it carries (the
   /// capture time of its source frame), microseconds; the first kMaxAges are kept.
   std::vector<int64_t> ages_us;
+  /// How many of them came in the channel's first kWarmupUs (start-up: models loading, caches cold).
+  size_t warmup_ages = 0;
 };
 
 /// The p-th percentile (0-100, nearest rank) of `values` (copied); 0 when empty.
@@ -33,6 +35,7 @@ class ChannelMonitor {
  public:
   static constexpr size_t kMaxReasons = 20;
   static constexpr size_t kMaxAges = 1 << 20;  ///< ~10 hours of one channel at 30 Hz
+  static constexpr int64_t kWarmupUs = 2'000'000;
 
   /// Classifies, decodes and validates one message received at `recv_utime`.
   void add(const std::string& channel, const void* data, size_t size, int64_t recv_utime);
@@ -45,7 +48,8 @@ class ChannelMonitor {
   std::string table() const;
   static std::string statusLine(const status_t& s);
   /// Per channel its counts, rate, sequence gaps and, for data messages, `age_ms`: the p50, p95,
-  /// p99 and max of their age at receipt (same-host clocks); per module its last heartbeat.
+  /// p99 and max of their age at receipt (same-host clocks) after the channel's first kWarmupUs,
+  /// and `age_ms_all` the same over every message; per module its last heartbeat.
   nlohmann::json summary() const;
 
  private:

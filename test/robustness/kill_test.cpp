@@ -96,11 +96,6 @@ TEST_P(KillOneModule, TheLauncherRestartsItTheOthersKeepRunningAndDetectionsResu
 
 INSTANTIATE_TEST_SUITE_P(Modules, KillOneModule,
                          ::testing::Values("kinect-capture", "cloud-filter", "segmenter", "hog-detector"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         rgbd::test::DashlessName());
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/segmenter.hpp"
 #include "rgbd/synth/generator.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -56,11 +57,6 @@ TEST_P(LeaningBag, GetsASegmentOfItsOwn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "seg11-chair"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         rgbd::test::DashlessName());
 
 }  // namespace

@@ -54,6 +54,18 @@ class TempDir {
 
 std::string readFile(const std::string& path);
 
+/// A parameterised test's name from a program or preset name: "seg10-desk" -> "seg10_desk"
+/// (gtest names allow no '-'). Use as INSTANTIATE_TEST_SUITE_P's name generator.
+struct DashlessName {
+  template <class ParamInfo>
+  std::string operator()(const ParamInfo& info) const {
+    std::string n = info.param;
+    for (char& c : n)
+      if (c == '-') c = '_';
+    return n;
+  }
+};
+
 }  // namespace rgbd::test
 
 /// Skips the test, saying why, when the shared data file is absent.

@@ -1,8 +1,9 @@
 // Issue #16: where the bag leans on a desk, a chair or a wall, the fast pipeline (as configured)
 // still gives it a segment of its own. The generated presets know each bag's pixels
 // (SynthFrame::bag_ids), so "its own" is a pixel overlap, not a box. The bag against the wall
-// (seg12-wall-slack) does not get one yet: its best segment overlaps it by 0.36-0.50 in pixels (it
-// covers half to two thirds of the bag, and a third of it is not the bag), so it is not listed here (issue #16).
+// (seg12-wall-slack) does not get one yet: its best segment overlaps it by less than 0.5 in 6 of 8
+// frames (pixel IoU 0.36-0.70, median 0.47; it covers 0.48-0.73 of the bag, and 4-47% of it is not
+// the bag), so it is not listed here (issue #16).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -234,6 +234,8 @@ int train(const Config& c) {
   std::vector<std::string> presets = c.presets.empty() ? rgbd::synth::presetNames() : splitList(c.presets);
   for (const std::string& p : presets) rgbd::synth::preset(p);  // throws naming the valid ones
   const std::vector<int> tseeds = parseInts(c.template_seeds), cseeds = parseInts(c.calib_seeds);
+  if (c.generated_negatives && c.trainer.hog_term != "logistic")
+    throw std::invalid_argument("--generated-negatives needs --hog-term logistic (LDA templates take no negatives)");
   if (cseeds.empty() && c.real_calib_dirs.empty())
     throw std::invalid_argument("nothing to calibrate on: give --calib-seeds or --real-calib");
   t::TrainerOptions options = c.trainer;

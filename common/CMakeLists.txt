@@ -22,6 +22,10 @@ target_link_libraries(rgbd_node PUBLIC rgbd_core PkgConfig::LCM spdlog::spdlog T
 
 # rgbd_cloud_codec: FilteredCloud (PCL points) and its point_cloud_t codec, apart from
 # rgbd_core so that only the stages that handle clouds need PCL.
-find_package(PCL 1.13 REQUIRED COMPONENTS common)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 add_library(rgbd_cloud_codec src/cloud_codec.cpp)
 target_link_libraries(rgbd_cloud_codec PUBLIC rgbd_core ${PCL_LIBRARIES})
+
+# rgbd_pcd_io: PCD files as frames (loadPcdFrame), the one reader for capture and the offline tools.
+add_library(rgbd_pcd_io src/pcd_frame.cpp)
+target_link_libraries(rgbd_pcd_io PUBLIC rgbd_core PRIVATE ${PCL_LIBRARIES})

@@ -1,6 +1,5 @@
 # kinect-capture: the sources of RGB-D frames (library rgbd_capture, no LCM),
 # the kinect-capture node, and the offline tools rgbd-import / rgbd-export.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
 pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
 find_library(FREENECT_SYNC_LIB freenect_sync REQUIRED)
@@ -15,9 +14,8 @@ add_library(rgbd_capture
   src/synthetic_source.cpp
   src/pacer.cpp)
 target_include_directories(rgbd_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(rgbd_capture SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(rgbd_capture PUBLIC rgbd_core
-  PRIVATE rgbd_synth ${PCL_LIBRARIES} PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
+  PRIVATE rgbd_synth rgbd_pcd_io PkgConfig::OPENNI2 PkgConfig::FREENECT ${FREENECT_SYNC_LIB} spdlog::spdlog)
 
 # rgbd_capture_node: the node's loop (CaptureLoop) on LcmNode, for the program and its tests.
 add_library(rgbd_capture_node src/capture_loop.cpp)

@@ -6,7 +6,7 @@ add_library(rgbd_segmenter src/segmenter.cpp src/segment_common.cpp src/plane_re
   src/grid_connect.cpp src/convex_merge.cpp src/paper_segmenter.cpp)
 target_include_directories(rgbd_segmenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_segmenter PUBLIC rgbd_cloud_codec rgbd_core ${PCL_LIBRARIES})
-target_sources(rgbd_segmenter PRIVATE src/frame_io.cpp src/segmentation_eval.cpp)
+target_sources(rgbd_segmenter PRIVATE src/label_overlay.cpp src/segmentation_eval.cpp)
 
 # PCL's own segmentations as comparators (eval, benchmarks).
 add_library(rgbd_segment_comparators src/pcl_comparators.cpp)
@@ -23,14 +23,14 @@ if(NOT TARGET rgbd_pipeline)
   return()
 endif()
 add_executable(rgbd-segment tools/rgbd_segment.cpp)
-target_link_libraries(rgbd-segment PRIVATE rgbd_pipeline rgbd_core PkgConfig::LCM)
+target_link_libraries(rgbd-segment PRIVATE rgbd_pipeline rgbd_pcd_io PkgConfig::LCM)
 
 add_executable(rgbd-segment-eval tools/rgbd_segment_eval.cpp)
-target_link_libraries(rgbd-segment-eval PRIVATE rgbd_pipeline rgbd_segment_comparators nlohmann_json::nlohmann_json)
+target_link_libraries(rgbd-segment-eval PRIVATE rgbd_pipeline rgbd_pcd_io rgbd_segment_comparators nlohmann_json::nlohmann_json)
 
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(segment-bench bench/segment_bench.cpp)
-  target_link_libraries(segment-bench PRIVATE rgbd_pipeline rgbd_segment_comparators benchmark::benchmark)
+  target_link_libraries(segment-bench PRIVATE rgbd_pipeline rgbd_pcd_io rgbd_segment_comparators benchmark::benchmark)
   target_compile_definitions(segment-bench PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()

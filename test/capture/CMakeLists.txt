@@ -3,7 +3,7 @@ pkg_check_modules(OPENNI2_T REQUIRED IMPORTED_TARGET libopenni2)
 
 # The readers on the real frames of ../shared/data, and their bad-input errors.
 rgbd_add_test(NAME capture_sources_test SOURCES sources_test.cpp
-  LIBS rgbd_capture ${PCL_LIBRARIES} LABELS unit TIMEOUT 120)
+  LIBS rgbd_capture rgbd_pcd_io ${PCL_LIBRARIES} LABELS unit TIMEOUT 120)
 target_include_directories(capture_sources_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # The OpenNI2 code path on the DummyDevice driver: capture, record to .oni, play back.

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rgbd/capture/sources.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "test_support.hpp"
 
 using namespace rgbd;
@@ -25,6 +26,16 @@ std::string errorOf(const std::function<void()>& fn) {
   try {
     fn();
   } catch (const SourceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// The reason rgbd::loadPcdFrame (common/, not a source) gives for refusing a file.
+std::string pcdErrorOf(const std::string& path) {
+  try {
+    loadPcdFrame(path);
+  } catch (const std::runtime_error& e) {
     return e.what();
   }
   return "";
@@ -167,7 +178,7 @@ TEST(Pcd, MosdCloudWithLabelsAndGivenIntrinsics) {
 
 TEST(Pcd, RgbPackedInAFloat) {
   RGBD_REQUIRE_SHARED_DATA(path, "pcl/office1.pcd");
-  RgbdFrame f = loadPcdFrame(path, nullptr);
+  RgbdFrame f = loadPcdFrame(path);
   cv::Scalar mean = cv::mean(f.color);
   EXPECT_GT(mean[0] + mean[1] + mean[2], 30.0) << "colour lost";
   EXPECT_NEAR(f.camera.fx, 524.0, 8.0);
@@ -279,7 +290,7 @@ TEST(BadInput, UnorganizedPcd) {
   for (auto& p : cloud) p.x = p.y = p.z = 1.0f;
   const std::string path = dir.str() + "/flat.pcd";
   pcl::io::savePCDFileASCII(path, cloud);
-  const std::string e = errorOf([&] { loadPcdFrame(path, nullptr); });
+  const std::string e = pcdErrorOf(path);
   EXPECT_NE(e.find("not organized"), std::string::npos) << e;
 }
 
@@ -308,7 +319,7 @@ TEST(Pcd, FolderIsItsPcdFilesInNameOrder) {
   o.uri = "pcd:" + empty.str();
   std::string e = errorOf([&] { openSource(o); });
   EXPECT_NE(e.find("has no .pcd file"), std::string::npos) << e;
-  e = errorOf([&] { loadPcdFrame(dir.str(), nullptr); });
+  e = pcdErrorOf(dir.str());
   EXPECT_NE(e.find("is not a file"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }

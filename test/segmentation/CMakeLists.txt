@@ -7,7 +7,7 @@ rgbd_add_test(NAME segmentation_test
   SOURCES disjoint_sets_test.cpp synthetic_scene_test.cpp bad_input_test.cpp mosd_test.cpp conversion_test.cpp
           tool_test.cpp node_test.cpp latest_worker_test.cpp depth_adaptive_test.cpp convexity_test.cpp
           label_upsampling_test.cpp
-  LIBS rgbd_pipeline PkgConfig::LCM
+  LIBS rgbd_pipeline rgbd_pcd_io PkgConfig::LCM
   LABELS segmentation
   TIMEOUT 120)
 if(TARGET rgbd_synth)

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "synthetic_scene.hpp"
 #include "test_support.hpp"
 

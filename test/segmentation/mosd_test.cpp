@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "test_support.hpp"
 
@@ -19,7 +19,7 @@ rgbd::SegmentationScore scoreDevFrames(const rgbd::FrameSegmenterParams& params,
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".pcd") continue;
     cv::Mat gt;
-    const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(e.path().string(), &gt);
+    const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(e.path().string(), rgbd::kKinectPcd, &gt);
     EXPECT_FALSE(gt.empty()) << e.path();
     const rgbd::SegmentationScore s = rgbd::scoreSegmentation(rgbd::fullResolutionLabels(seg.compute(frame), frame.depth), gt);
     EXPECT_GT(s.weightedOverlap(), 0.5) << e.path();
@@ -54,7 +54,7 @@ TEST(Mosd, ConvexitySetUpReachesTheStatedOverlap) {
 TEST(Mosd, UnorganizedTest43IsPutBackOnTheGrid) {
   RGBD_REQUIRE_SHARED_DATA(path, "mosd/test43.pcd");
   cv::Mat gt;
-  const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(path, &gt);
+  const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(path, rgbd::kKinectPcd, &gt);
   EXPECT_EQ(frame.depth.size(), cv::Size(640, 480));
   EXPECT_GT(cv::countNonZero(frame.depth), 150000);  // 170,986 points, a few share a pixel
   EXPECT_GT(cv::countNonZero(gt), 150000);

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/segmenter/label_overlay.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "synthetic_scene.hpp"
 

@@ -1,6 +1,3 @@
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_types.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +9,7 @@
 #include <regex>
 
 #include "rgbd/capture/sources.hpp"
+#include "rgbd/pcd_frame.hpp"
 
 namespace rgbd::capture {
 namespace fs = std::filesystem;
@@ -155,7 +153,13 @@ bool FileListSource::next(RgbdFrame& frame) {
   const Item& it = items_[index_];
   const CameraModel* given = options_.camera_given ? &options_.camera : nullptr;
   switch (kind_) {
-    case Kind::kPcd: frame = loadPcdFrame(it.color, given); break;
+    case Kind::kPcd:
+      try {
+        frame = rgbd::loadPcdFrame(it.color, {given});
+      } catch (const std::runtime_error& e) {
+        throw SourceError(e.what());
+      }
+      break;
     case Kind::kImagePair: frame = loadImagePair(it.color, it.depth, options_.depth_units_per_metre, options_.camera); break;
     case Kind::kNyu: frame = loadNyuFrame(it.color, it.depth, options_.camera); break;
   }
@@ -164,71 +168,6 @@ bool FileListSource::next(RgbdFrame& frame) {
   frame.source = name();
   ++index_;
   return true;
-}
-
-CameraModel estimateIntrinsics(const cv::Mat& xyz) {
-  // Two independent 1-D regressions: u against x/z, v against y/z.
-  double su = 0, sa = 0, saa = 0, sau = 0, sv = 0, sb = 0, sbb = 0, sbv = 0;
-  int64_t n = 0;
-  for (int v = 0; v < xyz.rows; ++v) {
-    const cv::Vec3f* row = xyz.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < xyz.cols; ++u) {
-      const cv::Vec3f& p = row[u];
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !(p[2] > 0.0f)) continue;
-      const double a = p[0] / p[2], b = p[1] / p[2];
-      su += u; sa += a; saa += a * a; sau += a * u;
-      sv += v; sb += b; sbb += b * b; sbv += b * v;
-      ++n;
-    }
-  }
-  if (n < 100) throw SourceError("cannot estimate intrinsics: only " + std::to_string(n) + " valid points");
-  CameraModel cam;
-  cam.fx = (n * sau - sa * su) / (n * saa - sa * sa);
-  cam.cx = (su - cam.fx * sa) / n;
-  cam.fy = (n * sbv - sb * sv) / (n * sbb - sb * sb);
-  cam.cy = (sv - cam.fy * sb) / n;
-  cam.width = xyz.cols;
-  cam.height = xyz.rows;
-  if (!cam.problem().empty()) throw SourceError("cannot estimate intrinsics: " + cam.problem());
-  return cam;
-}
-
-RgbdFrame loadPcdFrame(const std::string& path, const CameraModel* camera) {
-  if (!fs::exists(path)) throw SourceError("PCD '" + path + "' does not exist");
-  // PCL's reader never returns on a folder (it spins at 100% CPU).
-  if (!fs::is_regular_file(path)) throw SourceError("PCD '" + path + "' is not a file");
-  pcl::PointCloud<pcl::PointXYZRGBA> cloud;
-  pcl::PCDReader reader;
-  // PCL prints its own complaint to stderr; ours is the one-line reason.
-  if (reader.read(path, cloud) < 0) throw SourceError("PCD '" + path + "' cannot be read");
-  if (cloud.height <= 1 || cloud.width <= 1)
-    throw SourceError("PCD '" + path + "' is not organized (" + std::to_string(cloud.width) + "x" +
-                      std::to_string(cloud.height) + "): a frame needs the sensor's pixel grid");
-  RgbdFrame frame;
-  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
-  frame.color.create(h, w, CV_8UC3);
-  frame.depth.create(h, w, CV_16UC1);
-  cv::Mat xyz(h, w, CV_32FC3);
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const pcl::PointXYZRGBA& p = cloud.at(u, v);
-      frame.color.at<cv::Vec3b>(v, u) = cv::Vec3b(p.r, p.g, p.b);
-      const bool valid = std::isfinite(p.z) && p.z > 0.0f && std::isfinite(p.x) && std::isfinite(p.y);
-      const double mm = valid ? std::round(p.z * 1000.0) : 0.0;
-      frame.depth.at<uint16_t>(v, u) = static_cast<uint16_t>(std::clamp(mm, 0.0, 65535.0));
-      xyz.at<cv::Vec3f>(v, u) = valid ? cv::Vec3f(p.x, p.y, p.z) : cv::Vec3f(NAN, NAN, NAN);
-    }
-  }
-  if (camera) {
-    frame.camera = sized(*camera, frame.color);
-  } else {
-    try {
-      frame.camera = estimateIntrinsics(xyz);
-    } catch (const SourceError& e) {
-      throw SourceError("PCD '" + path + "': " + e.what() + "; give the intrinsics");
-    }
-  }
-  return frame;
 }
 
 RgbdFrame loadImagePair(const std::string& color, const std::string& depth, double depth_units_per_metre,

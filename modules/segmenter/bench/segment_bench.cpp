@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
 
 namespace {
@@ -20,7 +20,7 @@ const std::vector<rgbd::RgbdFrame>& frames() {
     const std::filesystem::path dir = std::filesystem::path(env ? env : RGBD_SHARED_DATA_DIR) / "mosd";
     if (!std::filesystem::is_directory(dir)) return out;
     for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().extension() == ".pcd") out.push_back(rgbd::loadPcdFrame(e.path().string()));
+      if (e.path().extension() == ".pcd") out.push_back(rgbd::loadPcdFrame(e.path().string(), rgbd::kKinectPcd));
     return out;
   }();
   return f;

@@ -11,7 +11,8 @@
 #include "rgbd/frame_t.hpp"
 #include "rgbd/message_validation.hpp"
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/segmenter/label_overlay.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "rgbd/sequence_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
         const rgbd::SequenceFolder sequence = rgbd::SequenceFolder::open(in);
         for (size_t i = 0; i < sequence.size(); ++i) segmentAndWrite(seg, sequence.load(i), sequence.frameName(i), out);
       } else if (fs::path(in).extension() == ".pcd") {
-        segmentAndWrite(seg, rgbd::loadPcdFrame(in), fs::path(in).stem().string(), out);
+        segmentAndWrite(seg, rgbd::loadPcdFrame(in, rgbd::kKinectPcd), fs::path(in).stem().string(), out);
       } else {
         runLog(seg, in, channel, out);
       }

@@ -12,7 +12,8 @@
 
 #include "rgbd/config.hpp"
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/frame_io.hpp"
+#include "rgbd/segmenter/label_overlay.hpp"
+#include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
                   "rec@0.5", "over", "under", "cpu ms", "missed");
     for (const auto& file : files) {
       cv::Mat gt;
-      const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(file, &gt);
+      const rgbd::RgbdFrame frame = rgbd::loadPcdFrame(file, rgbd::kKinectPcd, &gt);
       if (gt.empty()) throw std::runtime_error(file + ": no `label` field (not ground truth)");
       const std::string stem = fs::path(file).stem().string();
       std::vector<std::pair<std::string, cv::Mat>> preds;

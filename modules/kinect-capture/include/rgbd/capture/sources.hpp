@@ -131,14 +131,6 @@ class PreloadedSource : public FrameSource {
   int64_t seq_ = 0, loop_offset_us_ = 0, span_us_ = 0;
 };
 
-/// Organized cloud -> frame: depth = z in mm (NaN -> 0), colour from rgba,
-/// intrinsics `camera` when given, else estimated from the points.
-RgbdFrame loadPcdFrame(const std::string& path, const CameraModel* camera);
-
-/// Least-squares pinhole fit u = fx*x/z + cx, v = fy*y/z + cy over the valid
-/// points of an organized cloud given as per-pixel x, y, z (CV_32FC3, metres, NaN = none).
-/// Throws SourceError when fewer than 100 points are valid.
-CameraModel estimateIntrinsics(const cv::Mat& xyz);
 
 /// Colour image (8-bit, any of 1/3/4 channels) + 16-bit depth image.
 RgbdFrame loadImagePair(const std::string& color, const std::string& depth, double depth_units_per_metre,

@@ -14,6 +14,8 @@ plane_distance: 0.012       # metres from the plane at 1 m (times max(1, z^2))
 plane_angle: 20             # degrees between a point's normal and the plane's
 max_planes: 4
 plane_iterations: 200       # RANSAC hypotheses per plane
+plane_foot_distance: 0      # metres at 1 m (times max(1, z^2)): near-plane points that reach the plane through
+                            # such points go with it (an object's foot); 0 = off. 0.004 with convexity (see README)
 # fast mode: merging adjacent segments (report 5.3)
 merge: true
 merge_min_edges: 6          # grid edges of continuous shared boundary needed

@@ -144,3 +144,48 @@ TEST(SyntheticScene, PaperModeSeparatesTheBoxesFromEachOther) {
   EXPECT_EQ(score.under_segmented, 0);
   EXPECT_GE(score.weightedOverlap(), 0.3);
 }
+
+namespace {
+
+/// Grid points of the segments that see the table (truth 1), and those that see a box.
+std::pair<int, int> tableAndBoxPoints(const rgbd::synthetic::SyntheticScene& scene, const rgbd::Segmentation& seg) {
+  int table = 0, box = 0;
+  for (int r = 0; r < seg.labels.rows; ++r)
+    for (int c = 0; c < seg.labels.cols; ++c) {
+      if (!seg.labels.at<uint16_t>(r, c)) continue;
+      const int what = scene.truth.at<uint16_t>(r * seg.label_step, c * seg.label_step);
+      table += what == 1;
+      box += what >= 2;
+    }
+  return {table, box};
+}
+
+}  // namespace
+
+TEST(SyntheticScene, PlaneFootGoesWithTheTable) {
+  // Where a box stands on the table the smoothed normals blend the two, so the table points around
+  // its foot pass neither the plane's angle test nor stay apart from the box; the convexity pass
+  // joins them to the box (the crease is smooth at the grid's scale). By their distance to the
+  // removed plane they are the table's.
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  auto params = rgbd::FrameSegmenterParams::fromConfig();
+  params.segmenter.convexity = true;
+  params.segmenter.plane_foot_distance = 0;
+  const auto [table_off, box_off] = tableAndBoxPoints(scene, rgbd::FrameSegmenter(params).compute(scene.frame));
+  params.segmenter.plane_foot_distance = 0.004;
+  const auto [table_on, box_on] = tableAndBoxPoints(scene, rgbd::FrameSegmenter(params).compute(scene.frame));
+  EXPECT_GE(table_off, 10);  // measured 28 grid points
+  EXPECT_EQ(table_on, 0);
+  // The boxes' own foot (within 4 mm of the table) goes too: under 2% of their points (measured 1.6%).
+  EXPECT_GE(box_on, 0.98 * box_off);
+}
+
+TEST(SyntheticScene, RejectsAPlaneFootFartherThanThePlane) {
+  rgbd::SegmenterParams p;
+  p.plane_foot_distance = -0.001;
+  EXPECT_NE(p.problem().find("plane_foot_distance"), std::string::npos);
+  p.plane_foot_distance = p.plane_distance * 2;  // the foot would reach past the plane's own inliers
+  EXPECT_NE(p.problem().find("plane_foot_distance"), std::string::npos);
+  p.plane_foot_distance = 0.004;
+  EXPECT_EQ(p.problem(), "");
+}

@@ -1,5 +1,6 @@
 // Fast mode, pass 1: large planes (floor, walls, table tops) removed by RANSAC.
 #include <Eigen/Eigenvalues>
+#include <deque>
 #include <random>
 
 #include "segmenter_internal.hpp"
@@ -133,6 +134,43 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
     planes.push_back(refined);
   }
   return planes;
+}
+
+void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, double distance,
+                     std::vector<uint8_t>& usable) {
+  if (!(distance > 0) || planes.empty()) return;
+  const Cloud& cloud = *fc.cloud;
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  // First pass: the usable points near a removed plane.
+  std::vector<uint8_t> near(usable.size(), 0);
+  for (size_t i = 0; i < usable.size(); ++i) {
+    if (!usable[i]) continue;
+    const CloudPoint& p = cloud.points[i];
+    const float tol = static_cast<float>(distance) * std::max(1.0f, p.z * p.z);
+    for (const Plane& pl : planes)
+      if (std::fabs(pl.signedDistance(p.getVector3fMap())) <= tol) near[i] = 1;
+  }
+  // Second pass: seeds, the near points with an unusable 4-neighbour (the plane, or no depth).
+  std::deque<int> queue;
+  auto seed = [&](int i, int j) { return near[i] && !usable[j]; };
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      if ((u > 0 && seed(i, i - 1)) || (u + 1 < w && seed(i, i + 1)) || (v > 0 && seed(i, i - w)) ||
+          (v + 1 < h && seed(i, i + w))) {
+        near[i] = 2;  // queued
+        queue.push_back(i);
+      }
+    }
+  // Third pass: grow through near points; all that is reached goes with the plane.
+  while (!queue.empty()) {
+    const int i = queue.front();
+    queue.pop_front();
+    usable[i] = 0;
+    const int u = i % w, v = i / w;
+    for (const int j : {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1, v + 1 < h ? i + w : -1})
+      if (j >= 0 && near[j] == 1) near[j] = 2, queue.push_back(j);
+  }
 }
 
 }  // namespace rgbd::detail

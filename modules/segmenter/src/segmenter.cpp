@@ -27,6 +27,8 @@ std::string SegmenterParams::problem() const {
   if (!pos(plane_angle) || plane_angle > 90) return "plane_angle must be in (0, 90] degrees, got " + std::to_string(plane_angle);
   if (max_planes < 0 || max_planes > 20) return "max_planes must be in 0..20, got " + std::to_string(max_planes);
   if (plane_iterations < 1 || plane_iterations > 100000) return "plane_iterations must be in 1..100000";
+  if (!(plane_foot_distance >= 0 && plane_foot_distance <= plane_distance))
+    return "plane_foot_distance must be in [0, plane_distance] metres (0 = off), got " + std::to_string(plane_foot_distance);
   if (merge_min_edges < 1) return "merge_min_edges must be >= 1, got " + std::to_string(merge_min_edges);
   if (!(merge_min_continuity >= 0 && merge_min_continuity <= 1)) return "merge_min_continuity must be in [0, 1]";
   if (!(merge_max_concave >= 0 && merge_max_concave <= 1)) return "merge_max_concave must be in [0, 1]";
@@ -67,6 +69,10 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("plane-distance"), p.plane_distance, "fast: plane inlier distance at 1 m, metres")
       ->capture_default_str();
   app.add_option(name("plane-angle"), p.plane_angle, "fast: plane inlier normal angle, degrees")->capture_default_str();
+  app.add_option(name("plane-foot-distance"), p.plane_foot_distance,
+                 "fast: metres at 1 m; points this close to a removed plane that reach it through such points go "
+                 "with the plane (an object's foot, whose normals blend into the plane; 0 = off)")
+      ->capture_default_str();
   app.add_option(name("max-planes"), p.max_planes, "fast: planes removed at most")->capture_default_str();
   app.add_option(name("plane-iterations"), p.plane_iterations, "fast: RANSAC hypotheses per plane")
       ->capture_default_str();
@@ -136,6 +142,7 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
   std::vector<uint8_t> usable(cloud.size(), 0);  // 1 = valid point not on a removed plane
   for (size_t i = 0; i < cloud.size(); ++i) usable[i] = detail::finitePoint(cloud.points[i]) ? 1 : 0;
   planes_ = detail::removePlanes(fc, params_, usable);
+  detail::removePlaneFeet(fc, planes_, params_.plane_foot_distance, usable);
   const std::vector<cv::Vec3f> lab = detail::labOf(cloud);
   const detail::GridTolerances tol(params_);
   DisjointSets sets(cloud.size());

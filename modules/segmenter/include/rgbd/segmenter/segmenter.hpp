@@ -39,6 +39,10 @@ struct SegmenterParams {
   double plane_angle = 20.0;           ///< degrees between a point's normal and the plane's for an inlier
   int max_planes = 4;
   int plane_iterations = 200;          ///< RANSAC hypotheses per plane
+  /// metres from a removed plane at 1 m (x max(1, z^2)): an object's foot, the points this close to the
+  /// plane that reach it through such points, goes with the plane. The smoothed normals there blend
+  /// the object's side with the plane, so the angle test kept them (0 = off).
+  double plane_foot_distance = 0.0;
   // fast mode: merging adjacent components
   bool merge = true;
   int merge_min_edges = 6;             ///< grid edges of continuous boundary needed to merge two components

@@ -10,8 +10,9 @@
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "test_support.hpp"
 
-/// Fast mode's score over the 16 frames of ../shared/data/mosd (empty when the data is absent).
-rgbd::SegmentationScore scoreDevFrames(const rgbd::FrameSegmenterParams& params, const std::string& first) {
+/// Fast mode's score over the frames of the folder of `first` (mosd: 16 frames, 99 parts; mosd-learn: 21, 54).
+rgbd::SegmentationScore scoreFrames(const rgbd::FrameSegmenterParams& params, const std::string& first, int frames_expected,
+                                    int parts_expected) {
   const std::filesystem::path dir = std::filesystem::path(first).parent_path();
   rgbd::FrameSegmenter seg(params);
   rgbd::SegmentationScore total;
@@ -26,29 +27,46 @@ rgbd::SegmentationScore scoreDevFrames(const rgbd::FrameSegmenterParams& params,
     total += s;
     ++frames;
   }
-  EXPECT_EQ(frames, 16);
-  EXPECT_EQ(total.gt_segments, 99);
+  EXPECT_EQ(frames, frames_expected);
+  EXPECT_EQ(total.gt_segments, parts_expected);
   return total;
+}
+
+rgbd::SegmentationScore scoreDevFrames(const rgbd::FrameSegmenterParams& params, const std::string& first) {
+  return scoreFrames(params, first, 16, 99);
+}
+
+/// The set-up the segmenter README gives for segmentation alone.
+rgbd::FrameSegmenterParams convexitySetUp() {
+  auto params = rgbd::FrameSegmenterParams::fromConfig();
+  params.segmenter.convexity = true;
+  params.segmenter.grid_concavity = 0.04;
+  params.segmenter.plane_foot_distance = 0.004;
+  params.segmenter.min_points = 40;
+  return params;
 }
 
 TEST(Mosd, FastModeReachesTheStatedOverlap) {
   RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
   const rgbd::SegmentationScore total = scoreDevFrames(rgbd::FrameSegmenterParams::fromConfig(), first);
-  // Measured 0.898 / 0.949 (merge), 0.945 / 0.949 (convexity + grid concavity); PCL organized 0.581 / 0.485, PCL LCCP 0.948 / 0.980.
+  // Measured 0.898 / 0.949 (merge); PCL organized 0.581 / 0.485, PCL LCCP 0.955 / 0.990.
   EXPECT_GE(total.weightedOverlap(), 0.85);
   EXPECT_GE(total.recall(), 0.90);
 }
 
 TEST(Mosd, ConvexitySetUpReachesTheStatedOverlap) {
-  // The set-up the segmenter README gives for segmentation alone.
   RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
-  auto params = rgbd::FrameSegmenterParams::fromConfig();
-  params.segmenter.convexity = true;
-  params.segmenter.grid_concavity = 0.04;
-  const rgbd::SegmentationScore total = scoreDevFrames(params, first);
-  EXPECT_GE(total.weightedOverlap(), 0.93);  // measured 0.945
-  EXPECT_GE(total.recall(), 0.94);           // measured 0.949
-  EXPECT_LE(total.over_segmented, 6);        // measured 5
+  const rgbd::SegmentationScore total = scoreDevFrames(convexitySetUp(), first);
+  EXPECT_GE(total.weightedOverlap(), 0.95);  // measured 0.956 (PCL LCCP 0.955)
+  EXPECT_GE(total.recall(), 0.96);           // measured 0.970 (PCL LCCP 0.990)
+  EXPECT_LE(total.over_segmented, 7);        // measured 6
+}
+
+TEST(Mosd, ConvexitySetUpOnTheLearnFrames) {
+  RGBD_REQUIRE_SHARED_DATA(first, "mosd-learn/learn1.pcd");
+  const rgbd::SegmentationScore total = scoreFrames(convexitySetUp(), first, 21, 54);
+  EXPECT_GE(total.weightedOverlap(), 0.975);  // measured 0.981 (PCL LCCP 0.975)
+  EXPECT_GE(total.recall(), 0.98);            // measured 1.000 (PCL LCCP 1.000)
 }
 
 TEST(Mosd, UnorganizedTest43IsPutBackOnTheGrid) {

@@ -7,6 +7,7 @@ add_library(rgbd_core
   src/message_validation.cpp
   src/label_codec.cpp
   src/segmentation.cpp
+  src/detection.cpp
   src/sequence_folder.cpp
   src/config.cpp)
 target_include_directories(rgbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

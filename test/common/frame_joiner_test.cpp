@@ -8,6 +8,7 @@
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/frame_joiner.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace {

@@ -19,6 +19,7 @@
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/message_validation.hpp"
 #include "rgbd/segment_list_t.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 #include "test_images.hpp"
 #include "test_log.hpp"

@@ -7,6 +7,7 @@
 #include "rgbd/compression.hpp"
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/message_validation.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 
 using namespace rgbd;

@@ -5,6 +5,7 @@
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/message_validation.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd::test {

@@ -3,6 +3,7 @@
 // (segment 3) at 1.5 m and box B (segment 7) at 2.0 m, one best detection on B
 // and one other hypothesis on A. Label image on the frame grid subsampled by 2.
 #include "rgbd/frame_codec.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd::viewer::test {

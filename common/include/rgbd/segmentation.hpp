@@ -1,7 +1,7 @@
 #pragma once
-// Segments and detections as plain values (no LCM), shared by the segmenter,
-// the detector, the viewer and the evaluators; converted to and from the
-// rgbd::segment_list_t / rgbd::detection_list_t messages here.
+// Segments as plain values (no LCM), shared by the segmenter, the detector,
+// the viewer and the evaluators; converted to and from rgbd::segment_list_t
+// here. Detections: rgbd/detection.hpp.
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
@@ -12,7 +12,6 @@
 namespace rgbd {
 
 class segment_list_t;
-class detection_list_t;
 
 /// One connected component of the cloud (see lcmtypes/segment_t.lcm for units).
 struct Segment {
@@ -39,46 +38,9 @@ struct Segmentation {
   int label_step = 1;
 };
 
-/// Detection methods; the values are detection_t::METHOD_*.
-enum class DetectionMethod : int8_t {
-  kImageOnly = 0,
-  kMultiScale = 1,
-  kSingleScale = 2,
-  kTargetScaling = 3,
-  kWhitenedHog = 4,  ///< not in the report: whitened HOG + shape + colour per segment (hog-detector README)
-};
-
-/// "image-only", "multi-scale", "single-scale", "target-scaling", "whitened-hog": the names of Table 1
-/// and of every --methods option; "method-N" for a value this build does not know.
-std::string methodName(DetectionMethod method);
-
-/// One scored hypothesis (see lcmtypes/detection_t.lcm).
-struct Detection {
-  int segment_id = 0;  ///< 0 for image-only
-  DetectionMethod method = DetectionMethod::kMultiScale;
-  float score = 0.0f;
-  float hog_score = 0.0f;
-  float size_weight = 1.0f;
-  int prototype = 0;
-  float prototype_scale = 1.0f;
-  cv::Rect box;  ///< frame pixels
-  Eigen::Vector3f centroid = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-  cv::Point2f center() const { return {box.x + box.width * 0.5f, box.y + box.height * 0.5f}; }
-};
-
-struct DetectionList {
-  int64_t utime = 0;
-  int64_t seq = 0;
-  std::vector<Detection> detections;
-  int best = -1;  ///< index of the best detection, -1 = none
-};
-
 /// label zlib level: 1 is fast and shrinks a label image ~50x; < 0 sends it raw.
 segment_list_t toMessage(const Segmentation& segmentation, int label_zlib_level = 1);
 /// Throws CodecError when the (validated) message's label image does not decode.
 Segmentation fromMessage(const segment_list_t& msg);
-
-detection_list_t toMessage(const DetectionList& detections);
-DetectionList fromMessage(const detection_list_t& msg);
 
 }  // namespace rgbd

@@ -7,6 +7,7 @@
 
 #include "rgbd/detection_list_t.hpp"
 #include "rgbd/frame_codec.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/status_t.hpp"
 

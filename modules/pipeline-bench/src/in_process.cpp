@@ -16,6 +16,7 @@
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/hog_detector/detector_node.hpp"
 #include "rgbd/hog_detector/options.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/segmenter/segmenter.hpp"
 

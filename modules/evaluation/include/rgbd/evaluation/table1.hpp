@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "rgbd/detection_metrics.hpp"
-#include "rgbd/segmentation.hpp"
+#include "rgbd/detection.hpp"
 
 namespace rgbd {
 

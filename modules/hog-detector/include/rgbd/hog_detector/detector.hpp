@@ -31,6 +31,7 @@
 #include "rgbd/hog_detector/hog.hpp"
 #include "rgbd/hog_detector/prototype.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd {

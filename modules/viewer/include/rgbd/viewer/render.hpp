@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rgbd/frame_codec.hpp"
+#include "rgbd/detection.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/sequence_folder.hpp"
 

@@ -1,6 +1,7 @@
 #include "rgbd/pcd_frame.hpp"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -21,30 +22,21 @@ std::runtime_error pcdError(const std::string& path, const std::string& why) {
   return std::runtime_error("PCD '" + path + "' " + why);
 }
 
-// The blob's points as XYZRGBL whatever fields it has: no colour is grey, no label is 0.
+// The blob's points as XYZRGBL whatever fields it has: no colour is grey, no label is 0. Only the
+// fields the file has are asked for, so PCL prints no "failed to find match" warnings.
 LabelledCloud labelledCloud(const pcl::PCLPointCloud2& blob, bool has_label, bool has_rgb) {
   LabelledCloud cloud;
   if (has_label && has_rgb) {
     pcl::fromPCLPointCloud2(blob, cloud);
-    return cloud;
-  }
-  pcl::PointCloud<pcl::PointXYZRGBA> c;
-  if (has_rgb) {
+  } else if (has_rgb) {
+    pcl::PointCloud<pcl::PointXYZRGBA> c;
     pcl::fromPCLPointCloud2(blob, c);
+    pcl::copyPointCloud(c, cloud);
   } else {
     pcl::PointCloud<pcl::PointXYZ> xyz;
     pcl::fromPCLPointCloud2(blob, xyz);
-    pcl::copyPointCloud(xyz, c);
-    for (auto& p : c.points) p.rgba = 0xFF808080u;
-  }
-  cloud.width = c.width;
-  cloud.height = c.height;
-  cloud.points.resize(c.size());
-  for (size_t i = 0; i < c.size(); ++i) {
-    auto& q = cloud.points[i];
-    q.x = c.points[i].x, q.y = c.points[i].y, q.z = c.points[i].z;
-    q.rgba = c.points[i].rgba;
-    q.label = 0;
+    pcl::copyPointCloud(xyz, cloud);
+    for (auto& p : cloud.points) p.rgba = 0xFF808080u;
   }
   return cloud;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 
 #include "rgbd/capture/sources.hpp"
@@ -161,6 +162,27 @@ TEST(Pcd, OrganizedCloudDepthColourAndEstimatedIntrinsics) {
   EXPECT_NEAR(f.camera.fy, 525.0, 5.0);
   EXPECT_NEAR(f.camera.cx, 319.5, 3.0);
   EXPECT_NEAR(f.camera.cy, 239.5, 3.0);
+}
+
+// A cloud with points only (no rgb, no label field): grey colour, depth in mm, and the given intrinsics.
+TEST(Pcd, CloudWithoutColourIsGrey) {
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZ> cloud(8, 6);
+  for (auto& p : cloud) p.x = 0.1f, p.y = -0.2f, p.z = 1.25f;
+  cloud.at(3, 2).z = std::numeric_limits<float>::quiet_NaN();
+  const std::string path = dir.str() + "/points.pcd";
+  pcl::io::savePCDFileBinary(path, cloud);
+  CameraModel given;
+  given.fx = given.fy = 500.0;
+  cv::Mat labels(1, 1, CV_16UC1, cv::Scalar(7));
+  const RgbdFrame f = loadPcdFrame(path, {&given}, &labels);
+  ASSERT_EQ(f.color.size(), cv::Size(8, 6));
+  EXPECT_EQ(f.color.at<cv::Vec3b>(0, 0), cv::Vec3b(128, 128, 128));
+  EXPECT_EQ(f.depth.at<uint16_t>(0, 0), 1250);
+  EXPECT_EQ(f.depth.at<uint16_t>(2, 3), 0);  // the NaN point
+  EXPECT_DOUBLE_EQ(f.camera.fx, 500.0);
+  EXPECT_EQ(f.camera.width, 8);
+  EXPECT_EQ(labels.at<uint16_t>(0, 0), 7);  // no label field: left as it was
 }
 
 TEST(Pcd, MosdCloudWithLabelsAndGivenIntrinsics) {

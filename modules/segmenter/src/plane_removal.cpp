@@ -1,5 +1,6 @@
 // Fast mode, pass 1: large planes (floor, walls, table tops) removed by RANSAC.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <deque>
 #include <random>
 
@@ -147,8 +148,8 @@ void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, 
     if (!usable[i]) continue;
     const CloudPoint& p = cloud.points[i];
     const float tol = static_cast<float>(distance) * std::max(1.0f, p.z * p.z);
-    for (const Plane& pl : planes)
-      if (std::fabs(pl.signedDistance(p.getVector3fMap())) <= tol) near[i] = 1;
+    near[i] = std::any_of(planes.begin(), planes.end(),
+                          [&](const Plane& pl) { return std::fabs(pl.signedDistance(p.getVector3fMap())) <= tol; });
   }
   // Second pass: seeds, the near points with an unusable 4-neighbour (the plane, or no depth).
   std::deque<int> queue;

@@ -6,12 +6,17 @@
 #   scripts/fuzz.sh 3600 fuzz_messages
 # Further arguments name the targets to run (default: all). The corpus grows in
 # build-fuzz/corpus/<target>/ across runs; crashes land in build-fuzz/crashes/.
-# Prints, per target, the executions, the corpus size and whether it crashed.
+# RGBD_FUZZ_SEED fixes libFuzzer's random seed (default: a new one each run);
+# the test command uses seed 1 so that its brief run explores the same inputs on
+# every machine. Prints, per target, the executions, the corpus size and whether
+# it crashed.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 all_targets=(fuzz_messages fuzz_sequence_folder fuzz_config fuzz_pipeline_config fuzz_channel_monitor)
-if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; echo "targets: ${all_targets[*]}"; exit 0; fi
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; echo "targets: ${all_targets[*]}"; exit 0; fi
 seconds=${1:-60}
+seed=${RGBD_FUZZ_SEED:-0}
+[[ $seed =~ ^[0-9]+$ ]] || { echo "fuzz: RGBD_FUZZ_SEED must be a whole number, got '$seed'" >&2; exit 2; }
 [[ $seconds =~ ^[0-9]+$ ]] || { echo "fuzz: SECONDS must be a whole number, got '$seconds'" >&2; exit 2; }
 [[ $# -gt 0 ]] && shift
 targets=("${@:-${all_targets[@]}}")
@@ -28,7 +33,7 @@ failed=0
 for target in "${targets[@]}"; do
   corpus="$build/corpus/$target"
   mkdir -p "$corpus"
-  if "$build/bin/$target" "$corpus" -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 \
+  if "$build/bin/$target" "$corpus" -max_total_time="$seconds" -seed="$seed" -max_len=4096 -rss_limit_mb=2048 \
        -artifact_prefix="$build/crashes/$target-" -print_final_stats=1 >"$build/$target.log" 2>&1; then
     runs=$(grep -m1 'stat::number_of_executed_units' "$build/$target.log" | awk '{print $2}')
     echo "fuzz: $target: ${runs:-?} runs in ${seconds} s, corpus $(ls "$corpus" | wc -l) inputs, no crash"

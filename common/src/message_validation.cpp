@@ -8,6 +8,32 @@ namespace rgbd {
 namespace {
 
 bool finite(float v) { return std::isfinite(v); }
+
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+// Text fields travel on to JSON summaries and terminals, which reject anything else.
+bool isUtf8(const std::string& s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const size_t n = s.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned c = p[i];
+    size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c < 0x80) { ++i; continue; }
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) { len = 3; lo = 0xA0; }
+    else if (c == 0xED) { len = 3; hi = 0x9F; }
+    else if (c >= 0xE1 && c <= 0xEF) len = 3;
+    else if (c == 0xF0) { len = 4; lo = 0x90; }
+    else if (c == 0xF4) { len = 4; hi = 0x8F; }
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else return false;
+    if (i + len > n || p[i + 1] < lo || p[i + 1] > hi) return false;
+    for (size_t k = 2; k < len; ++k)
+      if (p[i + k] < 0x80 || p[i + k] > 0xBF) return false;
+    i += len;
+  }
+  return true;
+}
 bool finite3(const float v[3]) { return finite(v[0]) && finite(v[1]) && finite(v[2]); }
 
 std::string checkImageSize(int32_t w, int32_t h, const char* what) {
@@ -98,6 +124,7 @@ std::string validate(const frame_t& m) {
   if (auto r = checkCamera(m.camera); !r.empty()) return r;
   if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
   if (m.utime < 0) return "negative capture time " + std::to_string(m.utime);
+  if (!isUtf8(m.source)) return "frame source is not UTF-8 text";
   const long long pixels = static_cast<long long>(m.width) * m.height;
   if (static_cast<size_t>(m.color_size) != m.color_data.size() ||
       static_cast<size_t>(m.depth_size) != m.depth_data.size())
@@ -262,6 +289,8 @@ std::string validate(const detection_list_t& m) {
 }
 
 std::string validate(const status_t& m) {
+  if (!isUtf8(m.module) || !isUtf8(m.host) || !isUtf8(m.last_error))
+    return "status with a module, host or last_error that is not UTF-8 text";
   if (m.module.empty()) return "status without a module name";
   if (m.state < status_t::STATE_OK || m.state > status_t::STATE_STOPPING)
     return "unknown module state " + std::to_string(m.state);

@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
       }
       std::cout << std::endl;
     }
-    if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
+    if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (failed) return 1;
   } catch (const std::exception& e) {
     std::cerr << "rgbd-launch: " << e.what() << "\n";

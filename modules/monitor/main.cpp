@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
         std::cerr << "rgbd-monitor: cannot write " << summary_file << "\n";
         return 1;
       }
-      out << monitor.summary().dump(2) << "\n";
+      // Channel names come off the wire: bytes that are not UTF-8 become U+FFFD, not an abort.
+      out << monitor.summary().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     }
   } catch (const std::exception& e) {
     std::cerr << "rgbd-monitor: " << e.what() << "\n";

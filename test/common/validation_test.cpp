@@ -260,6 +260,27 @@ TEST(Validation, StatusUnknownStateAndNegativeCounters) {
   EXPECT_NE(validate(m), "");
 }
 
+// Text fields must be well-formed UTF-8: the monitor writes them into JSON and
+// terminals. Each bad string is a different defect (stray byte, overlong form,
+// UTF-16 surrogate, cut sequence, beyond U+10FFFF); multi-byte text passes.
+TEST(Validation, TextThatIsNotUtf8IsRejected) {
+  for (const char* bad : {"\xff", "mod\xc0\xaf", "\xed\xa0\x80", "cut\xe2\x82", "\xf4\x90\x80\x80"}) {
+    status_t m = makeStatus();
+    m.module = bad;
+    EXPECT_NE(validate(m).find("not UTF-8"), std::string::npos) << "module " << testing::PrintToString(bad);
+    m = makeStatus();
+    m.last_error = bad;
+    EXPECT_NE(validate(m).find("not UTF-8"), std::string::npos) << "last_error " << testing::PrintToString(bad);
+    frame_t f = makeFrame(8, 6, false);
+    f.source = bad;
+    EXPECT_NE(validate(f).find("not UTF-8"), std::string::npos) << "source " << testing::PrintToString(bad);
+  }
+  status_t m = makeStatus();
+  m.module = "cloud-filter";
+  m.host = "K\xc3\xbc" "che-\xe6\x97\xa5-\xf0\x9f\x98\x80";  // Küche-日-😀 (split: \x is greedy)
+  EXPECT_EQ(validate(m), "");
+}
+
 TEST(Validation, RandomBytesNeverCrashTheDecoders) {
   std::mt19937 rng(7);
   int rejected = 0;

@@ -25,6 +25,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   m.add("FUZZ", buf.data(), buf.size(), 1);
   m.add("FUZZ", buf.data(), buf.size(), 2);
   (void)m.table();
-  (void)m.summary().dump();
+  (void)m.summary().dump();  // status text is validated as UTF-8, so a plain dump must not throw
   return 0;
 }

@@ -82,6 +82,22 @@ TEST(Launcher, RestartsAModuleKilledWithSignal9) {
   EXPECT_NE(r.output.find("rgbd-monitor"), std::string::npos) << r.output;
 }
 
+// A status whose module name is not UTF-8 (found by fuzz_channel_monitor: its
+// summary could not be written as JSON) is counted as rejected and the summary dumps.
+TEST(ChannelMonitor, StatusWithBinaryTextIsRejectedAndTheSummaryStillDumps) {
+  monitor::ChannelMonitor m;
+  status_t s{};
+  s.module = "seg\x9a\x95menter";
+  s.host = "robot";
+  std::vector<uint8_t> buf(s.getEncodedSize());
+  s.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  m.add("RGBD_STATUS", buf.data(), buf.size(), 1);
+  const auto j = m.summary();
+  EXPECT_EQ(j["channels"]["RGBD_STATUS"]["rejected"].get<int>(), 1);
+  EXPECT_TRUE(j["modules"].empty());
+  EXPECT_NO_THROW((void)j.dump());
+}
+
 // The summary's age percentiles: after 10 lists in the first 2 s (warm-up, 500 ms old), 100
 // detection lists received 1..100 ms after their capture time give p50 50 ms, p95 95, p99 99,
 // max 100 (nearest rank); over all 110 the max is 500; a rejected message adds no age.

@@ -41,10 +41,11 @@ if(have_training_parts)
     training/src/combiner_fit.cpp
     training/src/forest_fit.cpp
     training/src/trainer.cpp
-    training/src/sources.cpp)
+    training/src/sources.cpp
+    training/src/evaluate.cpp)
   target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/training/include)
   target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_pipeline PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
-  add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp tools/train_evaluate.cpp)
+  add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp)
   target_link_libraries(rgbd-train-detector PRIVATE rgbd_detector_training rgbd_synth spdlog::spdlog)
   # The default model, trained by the build: from the project's own generated scenes (template
   # seeds 11,12, calibration seeds 21,22,23, 8 frames per preset; the evaluation suite of

@@ -1,20 +1,15 @@
 // rgbd-composite: real backpacks pasted into real RGB-D frames, as TUM sequence folders with
 // the visible box of each backpack in labels.csv, one folder per background of a split.
 #include <algorithm>
-#include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "contact_sheet.hpp"
-#include "rgbd/capture/frame_source.hpp"
-#include "rgbd/composite/paste.hpp"
-#include "rgbd/composite/random.hpp"
+#include "rgbd/composite/sequence.hpp"
 #include "rgbd/composite/split.hpp"
 #include "rgbd/config.hpp"
-#include "rgbd/sequence_folder.hpp"
 
 namespace fs = std::filesystem;
 using namespace rgbd::composite;
@@ -36,100 +31,39 @@ struct Totals {
   double cpu_s = 0;
 };
 
-std::vector<rgbd::RgbdFrame> readBackground(const Background& b) {
-  rgbd::capture::SourceOptions so;
-  so.uri = b.uri;
-  so.depth_units_per_metre = b.depth_units_per_metre;
-  so.realtime = false;
-  auto source = rgbd::capture::openSource(so);
-  std::vector<rgbd::RgbdFrame> frames;
-  rgbd::RgbdFrame f;
-  while (source->next(f)) frames.push_back(f);
-  if (frames.empty()) throw rgbd::capture::SourceError(b.uri + ": no frames");
-  return frames;
-}
-
-std::string csvRow(double t, int bg_frame, const Placement* p) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(6) << t << "," << bg_frame << "," << std::setprecision(3);
-  if (!p) return s.str() + "-,none,,,,,,,,,\n";
-  s << p->instance << "," << (p->pose.lying ? "lying" : "standing") << "," << p->distance_m << ","
-    << p->pose.height_m << "," << p->pose.thickness_m << "," << (p->pose.flip ? 1 : 0) << "," << p->gain << ","
-    << p->visible_fraction << "," << p->box.x << "," << p->box.y << "," << p->tries << "\n";
-  return s.str();
-}
-
 /// Writes one background's sequence; returns false (with a line on stderr) when it cannot be read.
 bool writeSequence(const Background& b, const std::vector<BackpackCutout>& cutouts, const Run& run, Totals& tot) {
   std::vector<rgbd::RgbdFrame> frames;
   try {
-    frames = readBackground(b);
+    frames = readBackgroundFrames(b);
   } catch (const std::exception& e) {
-    std::cerr << "rgbd-composite: background " << b.name << ": " << e.what() << "\n";
+    std::cerr << "rgbd-composite: " << e.what() << "\n";
     return false;
   }
-  std::vector<std::optional<SupportPlane>> planes;
-  std::string plane_why;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    PlaneFitOptions po;
-    po.seed = seedFor(run.seed, b.name + "/plane", i);
-    planes.push_back(fitSupportPlane(frames[i].depth, frames[i].camera, po, &plane_why));
+  SequenceOptions so;
+  so.composites = run.frames;
+  so.negatives = run.negatives;
+  so.seed = run.seed;
+  so.composite = run.options;
+  const SequenceResult r = writeCompositeSequence(run.out, b.name, frames, cutouts, so);
+  for (const std::string& why : r.refusals) std::cerr << "rgbd-composite: " << b.name << " " << why << "\n";
+  if (run.sheet && r.first && tot.sequences % run.sheet_stride == 0) {
+    const Placement& p = r.first->placement;
+    std::ostringstream cap;
+    cap << b.name << "  " << p.instance.substr(0, 22) << "  " << (p.pose.lying ? "lying" : "standing") << " "
+        << std::setprecision(2) << p.distance_m << " m, vis " << p.visible_fraction;
+    run.sheet->add(r.first->frame, p.box, cap.str());
   }
-  // Each frame of the sequence a different instance while there are enough: a seeded shuffle.
-  std::vector<size_t> order(cutouts.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  Rng shuffle(seedFor(run.seed, b.name + "/order", 0));
-  for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(shuffle.index(int(i)))]);
-
-  rgbd::SequenceWriter writer((fs::path(run.out) / b.name).string(), frames.front().camera);
-  std::ofstream csv(fs::path(run.out) / b.name / "composites.csv");
-  csv << "timestamp,background_frame,instance,pose,distance_m,height_m,thickness_m,flip,gain,visible_fraction,"
-         "box_x,box_y,tries\n";
-  int pos = 0, neg = 0, idx = 0;
-  double cpu = 0;
-  std::string why;
-  for (int k = 0; k < run.frames; ++k) {
-    const int fi = k % static_cast<int>(frames.size());
-    if (!planes[static_cast<size_t>(fi)]) break;
-    const BackpackCutout& cut = cutouts[order[static_cast<size_t>(k) % order.size()]];
-    const std::clock_t c0 = std::clock();
-    auto c = compositeBackpack(frames[fi], *planes[static_cast<size_t>(fi)], cut, run.options,
-                               seedFor(run.seed, b.name, static_cast<uint64_t>(k)), &why);
-    cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
-    if (!c) {
-      std::cerr << "rgbd-composite: " << b.name << " frame " << k << " (" << cut.name << "): " << why << "\n";
-      ++tot.refused;
-      continue;
-    }
-    const double t = 1.0 + idx++ / 30.0;
-    writer.write(c->frame, t, {{c->placement.box, "backpack"}});
-    csv << csvRow(t, fi, &c->placement);
-    if (run.sheet && pos == 0 && tot.sequences % run.sheet_stride == 0) {
-      const Placement& p = c->placement;
-      std::ostringstream cap;
-      cap << b.name << "  " << p.instance.substr(0, 22) << "  " << (p.pose.lying ? "lying" : "standing") << " "
-          << std::setprecision(2) << p.distance_m << " m, vis " << p.visible_fraction;
-      run.sheet->add(c->frame, p.box, cap.str());
-    }
-    ++pos;
-  }
-  for (int k = 0; k < run.negatives; ++k) {
-    const int fi = k % static_cast<int>(frames.size());
-    const double t = 1.0 + idx++ / 30.0;
-    writer.write(frames[fi], t, {});
-    csv << csvRow(t, fi, nullptr);
-    ++neg;
-  }
-  writer.close();
-  std::cout << b.name << ": " << pos << " with a backpack, " << neg << " without";
-  if (!planes.front()) std::cout << " (no backpack: " << plane_why << ")";
-  else std::cout << ", plane tilt " << std::lround(planes.front()->tilt_deg) << " deg";
-  if (pos) std::cout << ", " << std::setprecision(3) << 1000.0 * cpu / pos << " ms CPU a composite";
+  std::cout << b.name << ": " << r.positives << " with a backpack, " << r.negatives << " without";
+  if (!r.no_plane.empty()) std::cout << " (no backpack: " << r.no_plane << ")";
+  else std::cout << ", plane tilt " << std::lround(r.tilt_deg) << " deg";
+  if (r.positives) std::cout << ", " << std::setprecision(3) << 1000.0 * r.cpu_s / r.positives << " ms CPU a composite";
   std::cout << std::endl;  // flushed: a later error line on stderr must not join it
   ++tot.sequences;
-  tot.positives += pos;
-  tot.negatives += neg;
-  tot.cpu_s += cpu;
+  tot.positives += r.positives;
+  tot.negatives += r.negatives;
+  tot.refused += static_cast<int>(r.refusals.size());
+  tot.cpu_s += r.cpu_s;
   return true;
 }
 

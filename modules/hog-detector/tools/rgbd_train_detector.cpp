@@ -14,10 +14,10 @@
 
 #include "rgbd/hog_detector/prototype.hpp"
 #include "rgbd/sequence_folder.hpp"
+#include "rgbd/training/evaluate.hpp"
 #include "rgbd/training/sources.hpp"
 #include "rgbd/training/trainer.hpp"
 #include "rgbd/synth/generator.hpp"
-#include "train_evaluate.hpp"
 
 namespace t = rgbd::training;
 
@@ -286,9 +286,11 @@ int main(int argc, char** argv) {
   }
   if (std::getenv("RGBD_TRAIN_DEBUG")) spdlog::set_level(spdlog::level::debug);
   try {
-    if (!c.evaluate_model.empty())
-      return evaluate(c.evaluate_model, c.evaluate_terms, c.evaluate_threshold, c.evaluate_dirs, c.segmenter.load(),
-                      c.trainer.min_segment_side, c.per_frame);
+    if (!c.evaluate_model.empty()) {
+      t::EvaluationOptions eo{c.evaluate_terms, c.evaluate_threshold, c.trainer.min_segment_side, c.per_frame};
+      t::evaluateModel(c.evaluate_model, c.evaluate_dirs, c.segmenter.load(), eo);
+      return 0;
+    }
     if (c.out.empty()) {
       std::cerr << "rgbd-train-detector: give --out FILE (or --evaluate MODEL SEQ...)\n";
       return 2;

@@ -1,7 +1,4 @@
-// rgbd-train-detector --evaluate: the whitened-hog detector as hog-detector runs it (HogDetector,
-// NMS, threshold) on labelled sequence folders: found fraction, false positives per frame
-// without a bag, detection CPU time.
-#include "train_evaluate.hpp"
+#include "rgbd/training/evaluate.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -14,24 +11,24 @@
 #include "rgbd/hog_detector/whitened.hpp"
 #include "rgbd/sequence_folder.hpp"
 
+namespace rgbd::training {
+
 namespace w = rgbd::whitened;
 
-
-// The whitened-hog detector as hog-detector runs it (HogDetector, NMS, threshold) on sequence folders.
-int evaluate(const std::string& model_path, const std::string& terms, double threshold,
-             const std::vector<std::string>& dirs, const rgbd::FrameSegmenterParams& segmenter_params, int min_side,
-             bool per_frame) {
-  if (dirs.empty()) throw std::invalid_argument("--evaluate needs sequence folders");
+EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<std::string>& dirs,
+                               const FrameSegmenterParams& segmenter_params, const EvaluationOptions& options) {
+  if (dirs.empty()) throw std::invalid_argument("evaluation needs sequence folders");
+  const std::string& terms = options.terms;
+  const bool per_frame = options.per_frame;
   rgbd::DetectorParams params;
   params.methods = {rgbd::DetectionMethod::kWhitenedHog};
   params.whitened_model = model_path;
   params.whitened_terms = w::parseTerms(terms);
-  params.whitened_threshold = threshold;
-  params.whitened_min_side_px = min_side;
+  params.whitened_threshold = options.threshold;
+  params.whitened_min_side_px = options.min_side_px;
   rgbd::HogDetector detector(params);
   rgbd::FrameSegmenter segmenter(segmenter_params);
-  int all_labelled = 0, all_correct = 0, all_bagless = 0, all_fp_bagless = 0, all_fp = 0, all_frames = 0;
-  double cpu_ms = 0;
+  EvaluationTotals all;
   std::cout << "| sequence | labelled frames | found | frames without a bag | false positives there | false "
                "positives, all frames |\n|---|---|---|---|---|---|\n";
   for (const std::string& dir : dirs) {
@@ -43,7 +40,7 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
       const rgbd::Segmentation seg = segmenter.compute(frame);
       const auto c0 = std::clock();
       const rgbd::DetectionList list = detector.detect(frame, seg);
-      cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      all.cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       std::vector<cv::Rect> labels;
       for (const auto& l : seq.labels(i)) labels.push_back(l.box);
       labels.empty() ? ++bagless : ++labelled;
@@ -78,19 +75,21 @@ int evaluate(const std::string& model_path, const std::string& terms, double thr
                 labelled ? static_cast<double>(correct) / labelled : 0.0, bagless,
                 bagless ? static_cast<double>(fp_bagless) / bagless : 0.0,
                 seq.size() ? static_cast<double>(fp) / seq.size() : 0.0);
-    all_labelled += labelled;
-    all_correct += correct;
-    all_bagless += bagless;
-    all_fp_bagless += fp_bagless;
-    all_fp += fp;
-    all_frames += static_cast<int>(seq.size());
+    all.labelled += labelled;
+    all.found += correct;
+    all.bagless += bagless;
+    all.fp_bagless += fp_bagless;
+    all.fp += fp;
+    all.frames += static_cast<int>(seq.size());
   }
-  std::printf("| all | %d | %.3f | %d | %.3f | %.3f |\n", all_labelled,
-              all_labelled ? static_cast<double>(all_correct) / all_labelled : 0.0, all_bagless,
-              all_bagless ? static_cast<double>(all_fp_bagless) / all_bagless : 0.0,
-              all_frames ? static_cast<double>(all_fp) / all_frames : 0.0);
+  all.threshold = detector.whitenedThreshold();
+  std::printf("| all | %d | %.3f | %d | %.3f | %.3f |\n", all.labelled, all.foundFraction(), all.bagless,
+              all.falsePositivesPerEmptyFrame(), all.frames ? static_cast<double>(all.fp) / all.frames : 0.0);
   std::printf("whitened-hog (%s, threshold %.3f): %.2f ms CPU per frame (detection only, %d frames)\n", terms.c_str(),
-              detector.whitenedThreshold(), all_frames ? cpu_ms / all_frames : 0.0, all_frames);
-  return 0;
+              all.threshold, all.frames ? all.cpu_ms / all.frames : 0.0, all.frames);
+  std::fflush(stdout);
+  return all;
 }
+
+}  // namespace rgbd::training
 

@@ -47,6 +47,9 @@ if(have_training_parts)
   target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_pipeline PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
   add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp)
   target_link_libraries(rgbd-train-detector PRIVATE rgbd_detector_training rgbd_synth spdlog::spdlog)
+  # rgbd-teach: a model of the user's own object from its photos (composites, training, check).
+  add_executable(rgbd-teach tools/rgbd_teach.cpp)
+  target_link_libraries(rgbd-teach PRIVATE rgbd_detector_training rgbd_composite spdlog::spdlog)
   # The default model, trained by the build: from the project's own generated scenes (template
   # seeds 11,12, calibration seeds 21,22,23, 8 frames per preset; the evaluation suite of
   # rgbd-synth --suite is seed 1) and, when the shared real data is there, from the train side

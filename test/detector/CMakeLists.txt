@@ -17,3 +17,11 @@ if(TARGET rgbd_detector_training)
     LIBS rgbd_detector_training
     TIMEOUT 120)
 endif()
+
+# rgbd-teach, run as a program on the shared data's prototype photo (skips without the data).
+if(TARGET rgbd-teach)
+  rgbd_add_test(NAME rgbd_teach_test
+    SOURCES teach_test.cpp
+    LIBS rgbd_core
+    TIMEOUT 400)
+endif()

@@ -90,13 +90,9 @@ nlohmann::json inProcessFigures(const std::string& source, const std::string& mo
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"rgbd-bench: throughput, latency percentiles, drops, CPU and memory of the pipeline, per stage and end "
-               "to end, at 30 Hz and flat out, fast and paper mode"};
-  std::string pipeline_file = configDir() + "/bench.yaml", source = "", modes = "fast,paper",
-              rates = "30,0", out_dir = "out/bench", lcm_url;
+struct BenchOptions {
+  std::string pipeline_file = configDir() + "/bench.yaml", source, modes = "fast,paper", rates = "30,0",
+              out_dir = "out/bench", lcm_url;
   double duration = 20, warmup = 3, tail = 6;
   int in_process_frames = 60;
   bool private_network = true;
@@ -105,31 +101,156 @@ int main(int argc, char** argv) {
   // pages for each (page faults were 25-30% of every node's CPU). Given to every
   // module, so a node that does not set it yet (hog-detector) is measured with it too.
   std::string tunables = "glibc.malloc.mmap_threshold=67108864:glibc.malloc.trim_threshold=268435456";
-  app.add_option("--pipeline", pipeline_file, "Pipeline to measure ({mode}, {rate}, {source} are filled in)")
+  std::string configFolder() const { return fs::path(pipeline_file).parent_path().string(); }
+};
+
+void addOptions(CLI::App& app, BenchOptions& o) {
+  app.add_option("--pipeline", o.pipeline_file, "Pipeline to measure ({mode}, {rate}, {source} are filled in)")
       ->capture_default_str();
-  app.add_option("--source", source,
+  app.add_option("--source", o.source,
                  "Frame source for kinect-capture (tum:DIR, a sequence folder, synthetic:PRESET, ...); default: a "
                  "60-frame seg09-floor sequence generated once into --out, replayed from memory");
-  app.add_option("--modes", modes, "Comma-separated: fast, paper")->capture_default_str();
-  app.add_option("--rates", rates, "Comma-separated capture rates in Hz; 0 = flat out")->capture_default_str();
-  app.add_option("--duration", duration, "Seconds measured per run (after the warm-up)")->capture_default_str()
+  app.add_option("--modes", o.modes, "Comma-separated: fast, paper")->capture_default_str();
+  app.add_option("--rates", o.rates, "Comma-separated capture rates in Hz; 0 = flat out")->capture_default_str();
+  app.add_option("--duration", o.duration, "Seconds measured per run (after the warm-up)")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--warmup", warmup, "Seconds ignored at the start of each run")->capture_default_str()
+  app.add_option("--warmup", o.warmup, "Seconds ignored at the start of each run")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--tail", tail,
+  app.add_option("--tail", o.tail,
                  "Seconds waited after the window for its last frames' detections (paper mode takes ~4 s)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--out", out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: the project's, in a private network namespace)");
-  app.add_flag("!--host-network", private_network, "Do not enter a private network namespace");
-  app.add_option("--in-process-frames", in_process_frames,
+  app.add_option("--out", o.out_dir, "Folder of bench.json, bench.md and the modules' logs")->capture_default_str();
+  app.add_option("--lcm-url", o.lcm_url, "LCM URL (default: the project's, in a private network namespace)");
+  app.add_flag("!--host-network", o.private_network, "Do not enter a private network namespace");
+  app.add_option("--in-process-frames", o.in_process_frames,
                  "Frames on which each stage also runs inside the bench's own process, for its cost without being a "
                  "process (0 = not measured)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--glibc-tunables", tunables, "GLIBC_TUNABLES given to every module (\"\" = none)")
+  app.add_option("--glibc-tunables", o.tunables, "GLIBC_TUNABLES given to every module (\"\" = none)")
       ->capture_default_str();
+}
+
+/// One process's CPU and memory over a run: its first and last sample and the largest RSS.
+struct ProcessTrack {
+  bench::ProcessSample first, last;
+  int64_t first_t = 0, last_t = 0;  ///< when they were taken (microseconds)
+  double rss_max = 0;
+  void add(const bench::ProcessSample& s, int64_t now) {
+    if (!first_t) {
+      first = s;
+      first_t = now;
+    }
+    last = s;
+    last_t = now;
+    rss_max = std::max(rss_max, s.rss_mb);
+  }
+};
+
+nlohmann::json round1(double x) { return std::isfinite(x) ? nlohmann::json(std::round(x * 10) / 10) : nlohmann::json(nullptr); }
+
+/// Per process: CPU percent, largest RSS, CPU per published message and the in-process cost.
+nlohmann::json processFigures(const std::map<std::string, ProcessTrack>& tracks, const Recorder& recorder,
+                              double duration, const nlohmann::json& in_process) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, t] : tracks) {
+    // CPU over the time between this process's first and last sample (a restarted one is cut short).
+    const double seconds = (t.last_t - t.first_t) / 1e6;
+    const double cpu_s = t.last.cpu_seconds - t.first.cpu_seconds;
+    nlohmann::json pj = {{"cpu_percent", round1(seconds > 0 ? cpu_s / seconds * 100.0 : 0.0)},
+                         {"rss_mb_max", round1(t.rss_max)}};
+    auto ch = kOutputChannel.find(name);
+    if (ch != kOutputChannel.end() && seconds > 0) {
+      // Messages it published in the sampled span, from the bench's own count over the window.
+      const auto published_it = recorder.published.find(ch->second);
+      const int64_t in_window = published_it == recorder.published.end() ? 0 : published_it->second;
+      const double published = in_window * seconds / duration;
+      pj["cpu_ms_per_message"] = round1(bench::cpuMsPerMessage(cpu_s, static_cast<int64_t>(std::llround(published))));
+    }
+    if (in_process.contains(name)) pj["in_process"] = in_process[name];
+    out[name] = pj;
+  }
+  return out;
+}
+
+/// One measured run of the pipeline in `mode` at `rate` ("0" = flat out): start every module,
+/// record the stamps of every stage's messages, sample the processes every 0.5 s in the window,
+/// stop them, and return the run's record.
+nlohmann::json measureRun(lcm::LCM& lcm, const std::string& url, const BenchOptions& o,
+                          const launcher::PipelineConfig& base, const std::string& mode, const std::string& rate,
+                          const nlohmann::json& in_process) {
+  const std::vector<std::string> stages = {kFrameChannel, kCloudChannel, kSegmentsChannel, kDetectionsChannel};
+  const std::string label = mode + "-" + (rate == "0" ? std::string("flat-out") : rate + "hz");
+  launcher::PipelineConfig config = base;
+  config.log_dir = o.out_dir + "/" + label;
+  for (auto& m : config.modules)
+    m.command = launcher::expandCommand(m.command, {{"mode", mode}, {"rate", rate}, {"source", o.source},
+                                                    {"log_dir", config.log_dir},
+                                                    {"pace_by", rate == "0" ? kDetectionsChannel : "none"}});
+  bench::StageTimes times(stages);
+  Recorder recorder;
+  recorder.times = &times;
+  const double load_start = bench::loadAverage1();
+  std::vector<lcm::Subscription*> subs;
+  for (const std::string& channel : stages) {
+    subs.push_back(lcm.subscribe(channel, &Recorder::handle, &recorder));
+    subs.back()->setQueueCapacity(100);  // the bench must not be the one dropping
+  }
+  std::cout << "rgbd-bench: " << label << " ..." << std::flush;
+  std::vector<std::string> env = {"LCM_DEFAULT_URL=" + url};
+  if (!o.tunables.empty()) env.push_back("GLIBC_TUNABLES=" + o.tunables);
+  launcher::Supervisor supervisor(config, o.configFolder(), selfBinDir(), env);
+  supervisor.startAll();
+  const int64_t start = nowMicros(), measure_from = start + static_cast<int64_t>(o.warmup * 1e6),
+                measure_to = measure_from + static_cast<int64_t>(o.duration * 1e6);
+  recorder.count_from = measure_from;
+  recorder.count_to = measure_to;
+  std::map<std::string, ProcessTrack> tracks;
+  int64_t next_sample = measure_from;
+  while (nowMicros() < measure_to + static_cast<int64_t>(o.tail * 1e6) && supervisor.processes().size()) {
+    lcm.handleTimeout(20);
+    for (const std::string& e : supervisor.poll(nowMicros())) std::cout << "\n  " << e;
+    const int64_t now = nowMicros();
+    if (now < next_sample || now > measure_to) continue;
+    if (const bench::ProcessSample self = bench::sampleProcess(getpid()); self.ok) tracks["rgbd-bench"].add(self, now);
+    for (const auto& p : supervisor.processes()) {
+      if (p.pid <= 0) continue;
+      if (const bench::ProcessSample s = bench::sampleProcess(p.pid); s.ok) tracks[p.spec.name].add(s, now);
+    }
+    next_sample = now + 500000;
+  }
+  supervisor.stopAll();
+  for (auto* s : subs) lcm.unsubscribe(s);
+  nlohmann::json run;
+  run["mode"] = mode;
+  run["rate"] = rate == "0" ? "flat out" : rate + " Hz";
+  run["source"] = o.source;
+  run["glibc_tunables"] = o.tunables;
+  run["result"] = times.summary(measure_from, measure_to);
+  run["stage_order"] = nlohmann::json::array();
+  for (size_t i = 1; i < stages.size(); ++i) run["stage_order"].push_back(stages[i - 1] + " -> " + stages[i]);
+  run["load_start"] = std::round(load_start * 100) / 100;
+  run["load_end"] = std::round(bench::loadAverage1() * 100) / 100;
+  run["published"] = recorder.published;
+  run["processes"] = processFigures(tracks, recorder, o.duration, in_process);
+  std::cout << " " << run["result"]["throughput_hz"].get<double>() << " Hz out, end-to-end p99 "
+            << run["result"]["end_to_end"]["p99_ms"] << " ms" << std::endl;
+  return run;
+}
+
+bool enterPrivateNetwork() {
+  return geteuid() == 0 && unshare(CLONE_NEWNET) == 0 &&
+         std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbd-bench: throughput, latency percentiles, drops, CPU and memory of the pipeline, per stage and end "
+               "to end, at 30 Hz and flat out, fast and paper mode"};
+  BenchOptions o;
+  addOptions(app, o);
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
   // The heap as cloud-filter, segmenter and kinect-capture set theirs, for the stages run in process.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
@@ -137,145 +258,46 @@ int main(int argc, char** argv) {
 
   launcher::PipelineConfig base;
   try {
-    base = launcher::loadPipelineConfig(pipeline_file);
+    base = launcher::loadPipelineConfig(o.pipeline_file);
   } catch (const std::exception& e) {
     std::cerr << "rgbd-bench: " << e.what() << "\n";
     return 2;
   }
-  for (const std::string& m : split(modes))
+  for (const std::string& m : split(o.modes))
     if (m != "fast" && m != "paper") {
       std::cerr << "rgbd-bench: --modes: '" << m << "' is neither fast nor paper\n";
       return 2;
     }
-  if (private_network) {
-    if (geteuid() != 0 || unshare(CLONE_NEWNET) != 0 ||
-        std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") != 0) {
-      std::cerr << "rgbd-bench: cannot make a private network namespace (needs root); pass --host-network\n";
-      return 1;
-    }
+  if (o.private_network && !enterPrivateNetwork()) {
+    std::cerr << "rgbd-bench: cannot make a private network namespace (needs root); pass --host-network\n";
+    return 1;
   }
-  const std::string url = resolveLcmUrl(lcm_url);
+  const std::string url = resolveLcmUrl(o.lcm_url);
   setenv("LCM_DEFAULT_URL", url.c_str(), 1);
-  fs::create_directories(out_dir);
-  if (source.empty()) {
+  fs::create_directories(o.out_dir);
+  if (o.source.empty()) {
     try {
-      source = "tum:" + generatedSequence(out_dir, selfBinDir());
+      o.source = "tum:" + generatedSequence(o.out_dir, selfBinDir());
     } catch (const std::exception& e) {
       std::cerr << "rgbd-bench: " << e.what() << "\n";
       return 1;
     }
   }
-
   nlohmann::json runs = nlohmann::json::array();
-  const std::vector<std::string> stages = {kFrameChannel, kCloudChannel, kSegmentsChannel, kDetectionsChannel};
   try {
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM URL " + url);
-    for (const std::string& mode : split(modes)) {
-      const nlohmann::json in_process =
-          inProcessFigures(source, mode, in_process_frames, fs::path(pipeline_file).parent_path().string());
-      for (const std::string& rate : split(rates)) {
-        const std::string label = mode + "-" + (rate == "0" ? std::string("flat-out") : rate + "hz");
-        launcher::PipelineConfig config = base;
-        config.log_dir = out_dir + "/" + label;
-        for (auto& m : config.modules)
-          m.command = launcher::expandCommand(m.command, {{"mode", mode}, {"rate", rate}, {"source", source},
-                                                          {"log_dir", config.log_dir},
-                                                          {"pace_by", rate == "0" ? kDetectionsChannel : "none"}});
-        bench::StageTimes times(stages);
-        Recorder recorder;
-        recorder.times = &times;
-        const double load_start = bench::loadAverage1();
-        std::vector<lcm::Subscription*> subs;
-        for (const std::string& channel : stages) {
-          subs.push_back(lcm.subscribe(channel, &Recorder::handle, &recorder));
-          subs.back()->setQueueCapacity(100);  // the bench must not be the one dropping
-        }
-        std::cout << "rgbd-bench: " << label << " ..." << std::flush;
-        std::vector<std::string> env = {"LCM_DEFAULT_URL=" + url};
-        if (!tunables.empty()) env.push_back("GLIBC_TUNABLES=" + tunables);
-        launcher::Supervisor supervisor(config, fs::path(pipeline_file).parent_path().string(), selfBinDir(), env);
-        supervisor.startAll();
-        const int64_t start = nowMicros(), measure_from = start + static_cast<int64_t>(warmup * 1e6),
-                      measure_to = measure_from + static_cast<int64_t>(duration * 1e6);
-        recorder.count_from = measure_from;
-        recorder.count_to = measure_to;
-        std::map<std::string, bench::ProcessSample> first, last;
-        std::map<std::string, int64_t> first_t, last_t;  // when each was sampled
-        std::map<std::string, double> rss_max;
-        int64_t next_sample = measure_from;
-        while (nowMicros() < measure_to + static_cast<int64_t>(tail * 1e6) && supervisor.processes().size()) {
-          lcm.handleTimeout(20);
-          for (const std::string& e : supervisor.poll(nowMicros())) std::cout << "\n  " << e;
-          const int64_t now = nowMicros();
-          if (now >= next_sample && now <= measure_to) {
-            const bench::ProcessSample self = bench::sampleProcess(getpid());
-            if (self.ok) {
-              if (!first.count("rgbd-bench")) {
-                first["rgbd-bench"] = self;
-                first_t["rgbd-bench"] = now;
-              }
-              last["rgbd-bench"] = self;
-              last_t["rgbd-bench"] = now;
-              rss_max["rgbd-bench"] = std::max(rss_max["rgbd-bench"], self.rss_mb);
-            }
-            for (const auto& p : supervisor.processes()) {
-              if (p.pid <= 0) continue;
-              const bench::ProcessSample s = bench::sampleProcess(p.pid);
-              if (!s.ok) continue;
-              if (!first.count(p.spec.name)) {
-                first[p.spec.name] = s;
-                first_t[p.spec.name] = now;
-              }
-              last[p.spec.name] = s;
-              last_t[p.spec.name] = now;
-              rss_max[p.spec.name] = std::max(rss_max[p.spec.name], s.rss_mb);
-            }
-            next_sample = now + 500000;
-          }
-        }
-        supervisor.stopAll();
-        for (auto* s : subs) lcm.unsubscribe(s);
-        nlohmann::json run;
-        run["mode"] = mode;
-        run["rate"] = rate == "0" ? "flat out" : rate + " Hz";
-        run["source"] = source;
-        run["glibc_tunables"] = tunables;
-        run["result"] = times.summary(measure_from, measure_to);
-        run["stage_order"] = nlohmann::json::array();
-        for (size_t i = 1; i < stages.size(); ++i) run["stage_order"].push_back(stages[i - 1] + " -> " + stages[i]);
-        run["load_start"] = std::round(load_start * 100) / 100;
-        run["load_end"] = std::round(bench::loadAverage1() * 100) / 100;
-        run["published"] = recorder.published;
-        run["processes"] = nlohmann::json::object();
-        auto round1 = [](double x) { return std::isfinite(x) ? nlohmann::json(std::round(x * 10) / 10) : nlohmann::json(nullptr); };
-        for (const auto& [name, s] : last) {
-          // CPU over the time between this process's first and last sample (a restarted one is cut short).
-          const double seconds = (last_t[name] - first_t[name]) / 1e6;
-          const double cpu_s = s.cpu_seconds - first[name].cpu_seconds;
-          nlohmann::json pj = {{"cpu_percent", round1(seconds > 0 ? cpu_s / seconds * 100.0 : 0.0)},
-                               {"rss_mb_max", round1(rss_max[name])}};
-          auto ch = kOutputChannel.find(name);
-          if (ch != kOutputChannel.end() && seconds > 0) {
-            // Messages it published in the sampled span, from the bench's own count over the window.
-            const double published = recorder.published[ch->second] * seconds / duration;
-            pj["cpu_ms_per_message"] = round1(bench::cpuMsPerMessage(cpu_s, static_cast<int64_t>(std::llround(published))));
-          }
-          if (in_process.contains(name)) pj["in_process"] = in_process[name];
-          run["processes"][name] = pj;
-        }
-        runs.push_back(run);
-        std::cout << " " << run["result"]["throughput_hz"].get<double>() << " Hz out, end-to-end p99 "
-                  << run["result"]["end_to_end"]["p99_ms"] << " ms" << std::endl;
-      }
+    for (const std::string& mode : split(o.modes)) {
+      const nlohmann::json in_process = inProcessFigures(o.source, mode, o.in_process_frames, o.configFolder());
+      for (const std::string& rate : split(o.rates)) runs.push_back(measureRun(lcm, url, o, base, mode, rate, in_process));
     }
   } catch (const std::exception& e) {
     std::cerr << "\nrgbd-bench: " << e.what() << "\n";
     return 1;
   }
-  std::ofstream(out_dir + "/bench.json") << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
+  std::ofstream(o.out_dir + "/bench.json") << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
   const std::string table = bench::sideBySideTable(runs) + "\n" + bench::markdownTable(runs);
-  std::ofstream(out_dir + "/bench.md") << table;
-  std::cout << "\n" << table << "\nrgbd-bench: wrote " << out_dir << "/bench.json and bench.md\n";
+  std::ofstream(o.out_dir + "/bench.md") << table;
+  std::cout << "\n" << table << "\nrgbd-bench: wrote " << o.out_dir << "/bench.json and bench.md\n";
   return 0;
 }

@@ -3,7 +3,6 @@
 // and end to end (capture time -> detections): throughput, latency
 // p50/p95/p99, dropped frames, CPU and memory of every process.
 #include <malloc.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <sstream>
 
 #include "rgbd/config.hpp"
+#include "rgbd/launcher/private_network.hpp"
 #include "rgbd/launcher/supervisor.hpp"
 #include "rgbd/lcm_node.hpp"
 #include "rgbd/pipeline_bench/pipeline_bench.hpp"
@@ -239,11 +239,6 @@ nlohmann::json measureRun(lcm::LCM& lcm, const std::string& url, const BenchOpti
   return run;
 }
 
-bool enterPrivateNetwork() {
-  return geteuid() == 0 && unshare(CLONE_NEWNET) == 0 &&
-         std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") == 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -268,9 +263,11 @@ int main(int argc, char** argv) {
       std::cerr << "rgbd-bench: --modes: '" << m << "' is neither fast nor paper\n";
       return 2;
     }
-  if (o.private_network && !enterPrivateNetwork()) {
-    std::cerr << "rgbd-bench: cannot make a private network namespace (needs root); pass --host-network\n";
-    return 1;
+  if (o.private_network) {
+    if (const std::string why = launcher::enterPrivateNetwork(); !why.empty()) {
+      std::cerr << "rgbd-bench: " << why << "; pass --host-network\n";
+      return 1;
+    }
   }
   const std::string url = resolveLcmUrl(o.lcm_url);
   setenv("LCM_DEFAULT_URL", url.c_str(), 1);

@@ -77,11 +77,8 @@ class GradientRows {
     h1.resize(w_);
   }
 
-  /// Computes row y into m0, m1, h0, h1.
+  /// Computes row y into m0, m1, h0, h1: derivatives, their magnitude and angle, the votes.
   void compute(int y) {
-    const int w = w_;
-    float* __restrict pdx = dx_.ptr<float>();
-    float* __restrict pdy = dy_.ptr<float>();
     const float* prev[3];
     const float* cur[3];
     const float* next[3];
@@ -89,72 +86,102 @@ class GradientRows {
     planesOf(y, cur);
     planesOf(reflect101(y + 1, h_), next);
     if (cn_ == 1) {
-      for (int x = 0; x < w; ++x) {
-        pdx[x] = cur[0][x + 2] - cur[0][x];
-        pdy[x] = next[0][x + 1] - prev[0][x + 1];
-      }
+      greyDerivatives(prev, cur, next);
     } else {
-      // The channel with the largest magnitude. Ties are broken as OpenCV 4 does:
-      // its SIMD body (groups of 4 pixels) prefers the lower channel, its scalar
-      // tail (the last width % 4 pixels) the higher one.
-      const int simd_end = w - w % 4;
-      const float* __restrict c0 = cur[0];
-      const float* __restrict c1 = cur[1];
-      const float* __restrict c2 = cur[2];
-      const float* __restrict p0 = prev[0];
-      const float* __restrict p1 = prev[1];
-      const float* __restrict p2 = prev[2];
-      const float* __restrict n0 = next[0];
-      const float* __restrict n1 = next[1];
-      const float* __restrict n2 = next[2];
-      int x = 0;
-#ifdef RGBD_HOG_X86
-      for (; x < simd_end; x += 4) {
-        const __m128 dx0 = _mm_sub_ps(_mm_loadu_ps(c0 + x + 2), _mm_loadu_ps(c0 + x));
-        const __m128 dy0 = _mm_sub_ps(_mm_loadu_ps(n0 + x + 1), _mm_loadu_ps(p0 + x + 1));
-        const __m128 dx1 = _mm_sub_ps(_mm_loadu_ps(c1 + x + 2), _mm_loadu_ps(c1 + x));
-        const __m128 dy1 = _mm_sub_ps(_mm_loadu_ps(n1 + x + 1), _mm_loadu_ps(p1 + x + 1));
-        const __m128 dx2 = _mm_sub_ps(_mm_loadu_ps(c2 + x + 2), _mm_loadu_ps(c2 + x));
-        const __m128 dy2 = _mm_sub_ps(_mm_loadu_ps(n2 + x + 1), _mm_loadu_ps(p2 + x + 1));
-        const __m128 q0 = _mm_add_ps(_mm_mul_ps(dx0, dx0), _mm_mul_ps(dy0, dy0));
-        const __m128 q1 = _mm_add_ps(_mm_mul_ps(dx1, dx1), _mm_mul_ps(dy1, dy1));
-        const __m128 q2 = _mm_add_ps(_mm_mul_ps(dx2, dx2), _mm_mul_ps(dy2, dy2));
-        const __m128 s2 = _mm_cmpgt_ps(q2, q1);
-        const __m128 dxs = _mm_or_ps(_mm_and_ps(s2, dx2), _mm_andnot_ps(s2, dx1));
-        const __m128 dys = _mm_or_ps(_mm_and_ps(s2, dy2), _mm_andnot_ps(s2, dy1));
-        const __m128 sel = _mm_cmpgt_ps(_mm_max_ps(q2, q1), q0);
-        _mm_storeu_ps(pdx + x, _mm_or_ps(_mm_and_ps(sel, dxs), _mm_andnot_ps(sel, dx0)));
-        _mm_storeu_ps(pdy + x, _mm_or_ps(_mm_and_ps(sel, dys), _mm_andnot_ps(sel, dy0)));
-      }
-#endif
-      for (; x < simd_end; ++x) {
-        const float dx0 = c0[x + 2] - c0[x], dy0 = n0[x + 1] - p0[x + 1];
-        const float dx1 = c1[x + 2] - c1[x], dy1 = n1[x + 1] - p1[x + 1];
-        const float dx2 = c2[x + 2] - c2[x], dy2 = n2[x + 1] - p2[x + 1];
-        const float q0 = dx0 * dx0 + dy0 * dy0, q1 = dx1 * dx1 + dy1 * dy1, q2 = dx2 * dx2 + dy2 * dy2;
-        const bool s2 = q2 > q1;
-        const float dxs = s2 ? dx2 : dx1, dys = s2 ? dy2 : dy1, qs = s2 ? q2 : q1;
-        const bool s = qs > q0;
-        pdx[x] = s ? dxs : dx0;
-        pdy[x] = s ? dys : dy0;
-      }
-      for (int x = simd_end; x < w; ++x) {
-        float bdx = cur[2][x + 2] - cur[2][x], bdy = next[2][x + 1] - prev[2][x + 1];
-        float best = bdx * bdx + bdy * bdy;
-        for (int c = 1; c >= 0; --c) {
-          const float ddx = cur[c][x + 2] - cur[c][x], ddy = next[c][x + 1] - prev[c][x + 1];
-          const float q = ddx * ddx + ddy * ddy;
-          if (best < q) {
-            bdx = ddx;
-            bdy = ddy;
-            best = q;
-          }
-        }
-        pdx[x] = bdx;
-        pdy[x] = bdy;
-      }
+      colourDerivatives(prev, cur, next);
     }
     cv::cartToPolar(dx_, dy_, mag_, angle_, false);
+    binVotes();
+    if (!mask_.empty()) {
+      const uint8_t* pmask = mask_.ptr<uint8_t>(y);
+      for (int x = 0; x < w_; ++x)
+        if (pmask[x] == 0) m0[x] = m1[x] = 0.0f;
+    }
+  }
+
+  std::vector<float> m0, m1;
+  std::vector<uint8_t> h0, h1;
+
+ private:
+  // Central differences of the one channel into dx_, dy_ (rows padded by one pixel each side).
+  void greyDerivatives(const float* const prev[3], const float* const cur[3], const float* const next[3]) {
+    float* __restrict pdx = dx_.ptr<float>();
+    float* __restrict pdy = dy_.ptr<float>();
+    for (int x = 0; x < w_; ++x) {
+      pdx[x] = cur[0][x + 2] - cur[0][x];
+      pdy[x] = next[0][x + 1] - prev[0][x + 1];
+    }
+  }
+
+  // Per pixel, the derivatives of the channel with the largest magnitude into dx_, dy_.
+  void colourDerivatives(const float* const prev[3], const float* const cur[3], const float* const next[3]) {
+    const int w = w_;
+    float* __restrict pdx = dx_.ptr<float>();
+    float* __restrict pdy = dy_.ptr<float>();
+    // The channel with the largest magnitude. Ties are broken as OpenCV 4 does:
+    // its SIMD body (groups of 4 pixels) prefers the lower channel, its scalar
+    // tail (the last width % 4 pixels) the higher one.
+    const int simd_end = w - w % 4;
+    const float* __restrict c0 = cur[0];
+    const float* __restrict c1 = cur[1];
+    const float* __restrict c2 = cur[2];
+    const float* __restrict p0 = prev[0];
+    const float* __restrict p1 = prev[1];
+    const float* __restrict p2 = prev[2];
+    const float* __restrict n0 = next[0];
+    const float* __restrict n1 = next[1];
+    const float* __restrict n2 = next[2];
+    int x = 0;
+#ifdef RGBD_HOG_X86
+    for (; x < simd_end; x += 4) {
+      const __m128 dx0 = _mm_sub_ps(_mm_loadu_ps(c0 + x + 2), _mm_loadu_ps(c0 + x));
+      const __m128 dy0 = _mm_sub_ps(_mm_loadu_ps(n0 + x + 1), _mm_loadu_ps(p0 + x + 1));
+      const __m128 dx1 = _mm_sub_ps(_mm_loadu_ps(c1 + x + 2), _mm_loadu_ps(c1 + x));
+      const __m128 dy1 = _mm_sub_ps(_mm_loadu_ps(n1 + x + 1), _mm_loadu_ps(p1 + x + 1));
+      const __m128 dx2 = _mm_sub_ps(_mm_loadu_ps(c2 + x + 2), _mm_loadu_ps(c2 + x));
+      const __m128 dy2 = _mm_sub_ps(_mm_loadu_ps(n2 + x + 1), _mm_loadu_ps(p2 + x + 1));
+      const __m128 q0 = _mm_add_ps(_mm_mul_ps(dx0, dx0), _mm_mul_ps(dy0, dy0));
+      const __m128 q1 = _mm_add_ps(_mm_mul_ps(dx1, dx1), _mm_mul_ps(dy1, dy1));
+      const __m128 q2 = _mm_add_ps(_mm_mul_ps(dx2, dx2), _mm_mul_ps(dy2, dy2));
+      const __m128 s2 = _mm_cmpgt_ps(q2, q1);
+      const __m128 dxs = _mm_or_ps(_mm_and_ps(s2, dx2), _mm_andnot_ps(s2, dx1));
+      const __m128 dys = _mm_or_ps(_mm_and_ps(s2, dy2), _mm_andnot_ps(s2, dy1));
+      const __m128 sel = _mm_cmpgt_ps(_mm_max_ps(q2, q1), q0);
+      _mm_storeu_ps(pdx + x, _mm_or_ps(_mm_and_ps(sel, dxs), _mm_andnot_ps(sel, dx0)));
+      _mm_storeu_ps(pdy + x, _mm_or_ps(_mm_and_ps(sel, dys), _mm_andnot_ps(sel, dy0)));
+    }
+#endif
+    for (; x < simd_end; ++x) {
+      const float dx0 = c0[x + 2] - c0[x], dy0 = n0[x + 1] - p0[x + 1];
+      const float dx1 = c1[x + 2] - c1[x], dy1 = n1[x + 1] - p1[x + 1];
+      const float dx2 = c2[x + 2] - c2[x], dy2 = n2[x + 1] - p2[x + 1];
+      const float q0 = dx0 * dx0 + dy0 * dy0, q1 = dx1 * dx1 + dy1 * dy1, q2 = dx2 * dx2 + dy2 * dy2;
+      const bool s2 = q2 > q1;
+      const float dxs = s2 ? dx2 : dx1, dys = s2 ? dy2 : dy1, qs = s2 ? q2 : q1;
+      const bool s = qs > q0;
+      pdx[x] = s ? dxs : dx0;
+      pdy[x] = s ? dys : dy0;
+    }
+    for (int x = simd_end; x < w; ++x) {
+      float bdx = cur[2][x + 2] - cur[2][x], bdy = next[2][x + 1] - prev[2][x + 1];
+      float best = bdx * bdx + bdy * bdy;
+      for (int c = 1; c >= 0; --c) {
+        const float ddx = cur[c][x + 2] - cur[c][x], ddy = next[c][x + 1] - prev[c][x + 1];
+        const float q = ddx * ddx + ddy * ddy;
+        if (best < q) {
+          bdx = ddx;
+          bdy = ddy;
+          best = q;
+        }
+      }
+      pdx[x] = bdx;
+      pdy[x] = bdy;
+    }
+  }
+
+  // Magnitude and angle (mag_, angle_) into two shares and their bins, as OpenCV's computeGradient.
+  void binVotes() {
+    const int w = w_;
     const float* __restrict pm = mag_.ptr<float>();
     const float* __restrict pa = angle_.ptr<float>();
     float* __restrict o0 = m0.data();
@@ -201,17 +228,8 @@ class GradientRows {
       b0[x] = static_cast<uint8_t>(lo);
       b1[x] = static_cast<uint8_t>(lo + 1 < kBins ? lo + 1 : 0);
     }
-    if (!mask_.empty()) {
-      const uint8_t* pmask = mask_.ptr<uint8_t>(y);
-      for (int x = 0; x < w; ++x)
-        if (pmask[x] == 0) m0[x] = m1[x] = 0.0f;
-    }
   }
 
-  std::vector<float> m0, m1;
-  std::vector<uint8_t> h0, h1;
-
- private:
   // Rows as float planes padded by one reflected pixel each side; a ring of three rows.
   void planesOf(int y, const float* out[3]) {
     int slot = -1;
@@ -287,6 +305,137 @@ HogExtractor::HogExtractor(HogParams params) : params_(params) {
   }
 }
 
+namespace {
+
+// The OpenCV weighting (HogExtractor::Weighting::kOpenCv) of every used pixel row into the
+// block grid (cols x rows blocks), then each block reordered to OpenCV's [cx][cy][bin] and
+// normalised. axis_weight[c][t]: pixel t's weight for cell c along one axis of a block.
+void opencvBlocks(GradientRows& g, const float (&axis_weight)[kBlockCells][kBlockSize], float l2hys_threshold,
+                  int used_w, int used_h, BlockGrid& grid) {
+  const int cols = grid.cols(), rows = grid.rows();
+  // Separable: per pixel row, the votes of each block's 16 columns weighted for
+  // cell column cx (rowsum[bx][cx][bin]); then that row added, weighted for cell
+  // row cy, to the (up to two) block rows it belongs to. About 4x fewer
+  // operations than weighting every block's 256 pixels, and vectorisable.
+  constexpr int kRowLen = kBlockCells * kBins;  // 18 floats per block column
+  std::vector<float> rowsum(static_cast<size_t>(cols) * kRowLen);
+  struct Entry {
+    int offset;  // into rowsum
+    float weight;
+  };
+  std::vector<Entry> entries;
+  std::vector<int> first(used_w + 1, 0);
+  for (int x = 0; x < used_w; ++x) {
+    first[x] = static_cast<int>(entries.size());
+    for (int k = 0; k < 2; ++k) {
+      const int bx = x / kCellSize - k;  // the block where x is in the first / second cell
+      if (bx < 0 || bx >= cols) continue;
+      const int t = x - bx * kCellSize;
+      for (int cx = 0; cx < kBlockCells; ++cx)
+        if (axis_weight[cx][t] != 0.0f) entries.push_back({bx * kRowLen + cx * kBins, axis_weight[cx][t]});
+    }
+  }
+  first[used_w] = static_cast<int>(entries.size());
+  // grid.block() holds [cy][cx][bin] while accumulating; reordered to OpenCV's [cx][cy][bin] below.
+  for (int y = 0; y < used_h; ++y) {
+    g.compute(y);
+    std::fill(rowsum.begin(), rowsum.end(), 0.0f);
+    for (int x = 0; x < used_w; ++x) {
+      const float a0 = g.m0[x], a1 = g.m1[x];
+      const int h0 = g.h0[x], h1 = g.h1[x];
+      for (int e = first[x]; e < first[x + 1]; ++e) {
+        float* hc = rowsum.data() + entries[e].offset;
+        hc[h0] += a0 * entries[e].weight;
+        hc[h1] += a1 * entries[e].weight;
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      const int by = y / kCellSize - k;
+      if (by < 0 || by >= rows) continue;
+      const int i = y - by * kCellSize;
+      for (int cy = 0; cy < kBlockCells; ++cy) {
+        const float wy = axis_weight[cy][i];
+        if (wy == 0.0f) continue;
+        for (int bx = 0; bx < cols; ++bx) {
+          float* dst = grid.block(bx, by) + cy * kRowLen;
+          const float* src = rowsum.data() + bx * kRowLen;
+          for (int j = 0; j < kRowLen; ++j) dst[j] += wy * src[j];
+        }
+      }
+    }
+  }
+  float tmp[kBlockLength];
+  for (int by = 0; by < rows; ++by)
+    for (int bx = 0; bx < cols; ++bx) {
+      float* hist = grid.block(bx, by);
+      for (int cy = 0; cy < kBlockCells; ++cy)
+        for (int cx = 0; cx < kBlockCells; ++cx)
+          std::copy(hist + (cy * kBlockCells + cx) * kBins, hist + (cy * kBlockCells + cx + 1) * kBins,
+                    tmp + (cx * kBlockCells + cy) * kBins);
+      std::copy(tmp, tmp + kBlockLength, hist);
+      normalizeL2Hys(hist, l2hys_threshold);
+    }
+}
+
+// The cell-shared weighting: each pixel votes once into the cell grid (tent weights between
+// cell centres); each block then copies its four cells and is normalised.
+void cellSharedBlocks(GradientRows& g, float l2hys_threshold, int used_w, int used_h, BlockGrid& grid) {
+  const int cols = grid.cols(), rows = grid.rows();
+  // Cell grid with tent (bilinear) weights between cell centres, each pixel voting once.
+  const int ccols = cols + 1, crows = rows + 1;
+  std::vector<float> cells(static_cast<size_t>(ccols) * crows * kBins, 0.0f);
+  struct Axis {
+    int c0, c1;
+    float w0, w1;
+  };
+  auto axis = [](int n_cells) {
+    std::vector<Axis> out(static_cast<size_t>(n_cells) * kCellSize);
+    for (int x = 0; x < n_cells * kCellSize; ++x) {
+      float f = (x + 0.5f) / kCellSize - 0.5f;
+      int c0 = cvFloor(f);
+      f -= c0;
+      Axis a{c0, c0 + 1, 1.0f - f, f};
+      if (a.c0 < 0) { a.c0 = 0; a.w0 = 0.0f; }
+      if (a.c1 >= n_cells) { a.c1 = n_cells - 1; a.w1 = 0.0f; }
+      out[x] = a;
+    }
+    return out;
+  };
+  const std::vector<Axis> ax = axis(ccols), ay = axis(crows);
+  for (int y = 0; y < used_h; ++y) {
+    g.compute(y);
+    const Axis& vy = ay[y];
+    float* row0 = cells.data() + static_cast<size_t>(vy.c0) * ccols * kBins;
+    float* row1 = cells.data() + static_cast<size_t>(vy.c1) * ccols * kBins;
+    for (int x = 0; x < used_w; ++x) {
+      const Axis& vx = ax[x];
+      const float a0 = g.m0[x], a1 = g.m1[x];
+      const int h0 = g.h0[x], h1 = g.h1[x];
+      const float w00 = vx.w0 * vy.w0, w10 = vx.w1 * vy.w0, w01 = vx.w0 * vy.w1, w11 = vx.w1 * vy.w1;
+      float* c00 = row0 + vx.c0 * kBins;
+      float* c10 = row0 + vx.c1 * kBins;
+      float* c01 = row1 + vx.c0 * kBins;
+      float* c11 = row1 + vx.c1 * kBins;
+      c00[h0] += a0 * w00; c00[h1] += a1 * w00;
+      c10[h0] += a0 * w10; c10[h1] += a1 * w10;
+      c01[h0] += a0 * w01; c01[h1] += a1 * w01;
+      c11[h0] += a0 * w11; c11[h1] += a1 * w11;
+    }
+  }
+  for (int by = 0; by < rows; ++by)
+    for (int bx = 0; bx < cols; ++bx) {
+      float* hist = grid.block(bx, by);
+      for (int cx = 0; cx < kBlockCells; ++cx)
+        for (int cy = 0; cy < kBlockCells; ++cy) {
+          const float* src = cells.data() + (static_cast<size_t>(by + cy) * ccols + bx + cx) * kBins;
+          std::copy(src, src + kBins, hist + (cx * kBlockCells + cy) * kBins);
+        }
+      normalizeL2Hys(hist, l2hys_threshold);
+    }
+}
+
+}  // namespace
+
 BlockGrid HogExtractor::compute(const cv::Mat& image, const cv::Mat& mask) const {
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw std::invalid_argument("HOG needs an 8-bit grey or 3-channel image");
@@ -303,120 +452,9 @@ BlockGrid HogExtractor::compute(const cv::Mat& image, const cv::Mat& mask) const
   const int used_w = (cols + 1) * kCellSize, used_h = (rows + 1) * kCellSize;
 
   if (params_.weighting == Weighting::kOpenCv) {
-    // Separable: per pixel row, the votes of each block's 16 columns weighted for
-    // cell column cx (rowsum[bx][cx][bin]); then that row added, weighted for cell
-    // row cy, to the (up to two) block rows it belongs to. About 4x fewer
-    // operations than weighting every block's 256 pixels, and vectorisable.
-    constexpr int kRowLen = kBlockCells * kBins;  // 18 floats per block column
-    std::vector<float> rowsum(static_cast<size_t>(cols) * kRowLen);
-    struct Entry {
-      int offset;  // into rowsum
-      float weight;
-    };
-    std::vector<Entry> entries;
-    std::vector<int> first(used_w + 1, 0);
-    for (int x = 0; x < used_w; ++x) {
-      first[x] = static_cast<int>(entries.size());
-      for (int k = 0; k < 2; ++k) {
-        const int bx = x / kCellSize - k;  // the block where x is in the first / second cell
-        if (bx < 0 || bx >= cols) continue;
-        const int t = x - bx * kCellSize;
-        for (int cx = 0; cx < kBlockCells; ++cx)
-          if (axis_weight_[cx][t] != 0.0f) entries.push_back({bx * kRowLen + cx * kBins, axis_weight_[cx][t]});
-      }
-    }
-    first[used_w] = static_cast<int>(entries.size());
-    // grid.block() holds [cy][cx][bin] while accumulating; reordered to OpenCV's [cx][cy][bin] below.
-    for (int y = 0; y < used_h; ++y) {
-      g.compute(y);
-      std::fill(rowsum.begin(), rowsum.end(), 0.0f);
-      for (int x = 0; x < used_w; ++x) {
-        const float a0 = g.m0[x], a1 = g.m1[x];
-        const int h0 = g.h0[x], h1 = g.h1[x];
-        for (int e = first[x]; e < first[x + 1]; ++e) {
-          float* hc = rowsum.data() + entries[e].offset;
-          hc[h0] += a0 * entries[e].weight;
-          hc[h1] += a1 * entries[e].weight;
-        }
-      }
-      for (int k = 0; k < 2; ++k) {
-        const int by = y / kCellSize - k;
-        if (by < 0 || by >= rows) continue;
-        const int i = y - by * kCellSize;
-        for (int cy = 0; cy < kBlockCells; ++cy) {
-          const float wy = axis_weight_[cy][i];
-          if (wy == 0.0f) continue;
-          for (int bx = 0; bx < cols; ++bx) {
-            float* dst = grid.block(bx, by) + cy * kRowLen;
-            const float* src = rowsum.data() + bx * kRowLen;
-            for (int j = 0; j < kRowLen; ++j) dst[j] += wy * src[j];
-          }
-        }
-      }
-    }
-    float tmp[kBlockLength];
-    for (int by = 0; by < rows; ++by)
-      for (int bx = 0; bx < cols; ++bx) {
-        float* hist = grid.block(bx, by);
-        for (int cy = 0; cy < kBlockCells; ++cy)
-          for (int cx = 0; cx < kBlockCells; ++cx)
-            std::copy(hist + (cy * kBlockCells + cx) * kBins, hist + (cy * kBlockCells + cx + 1) * kBins,
-                      tmp + (cx * kBlockCells + cy) * kBins);
-        std::copy(tmp, tmp + kBlockLength, hist);
-        normalizeL2Hys(hist, params_.l2hys_threshold);
-      }
+    opencvBlocks(g, axis_weight_, params_.l2hys_threshold, used_w, used_h, grid);
   } else {
-    // Cell grid with tent (bilinear) weights between cell centres, each pixel voting once.
-    const int ccols = cols + 1, crows = rows + 1;
-    std::vector<float> cells(static_cast<size_t>(ccols) * crows * kBins, 0.0f);
-    struct Axis {
-      int c0, c1;
-      float w0, w1;
-    };
-    auto axis = [](int n_cells) {
-      std::vector<Axis> out(static_cast<size_t>(n_cells) * kCellSize);
-      for (int x = 0; x < n_cells * kCellSize; ++x) {
-        float f = (x + 0.5f) / kCellSize - 0.5f;
-        int c0 = cvFloor(f);
-        f -= c0;
-        Axis a{c0, c0 + 1, 1.0f - f, f};
-        if (a.c0 < 0) { a.c0 = 0; a.w0 = 0.0f; }
-        if (a.c1 >= n_cells) { a.c1 = n_cells - 1; a.w1 = 0.0f; }
-        out[x] = a;
-      }
-      return out;
-    };
-    const std::vector<Axis> ax = axis(ccols), ay = axis(crows);
-    for (int y = 0; y < used_h; ++y) {
-      g.compute(y);
-      const Axis& vy = ay[y];
-      float* row0 = cells.data() + static_cast<size_t>(vy.c0) * ccols * kBins;
-      float* row1 = cells.data() + static_cast<size_t>(vy.c1) * ccols * kBins;
-      for (int x = 0; x < used_w; ++x) {
-        const Axis& vx = ax[x];
-        const float a0 = g.m0[x], a1 = g.m1[x];
-        const int h0 = g.h0[x], h1 = g.h1[x];
-        const float w00 = vx.w0 * vy.w0, w10 = vx.w1 * vy.w0, w01 = vx.w0 * vy.w1, w11 = vx.w1 * vy.w1;
-        float* c00 = row0 + vx.c0 * kBins;
-        float* c10 = row0 + vx.c1 * kBins;
-        float* c01 = row1 + vx.c0 * kBins;
-        float* c11 = row1 + vx.c1 * kBins;
-        c00[h0] += a0 * w00; c00[h1] += a1 * w00;
-        c10[h0] += a0 * w10; c10[h1] += a1 * w10;
-        c01[h0] += a0 * w01; c01[h1] += a1 * w01;
-        c11[h0] += a0 * w11; c11[h1] += a1 * w11;
-      }
-    }
-    for (int by = 0; by < rows; ++by)
-      for (int bx = 0; bx < cols; ++bx) {
-        float* hist = grid.block(bx, by);
-        for (int cx = 0; cx < kBlockCells; ++cx)
-          for (int cy = 0; cy < kBlockCells; ++cy) {
-            const float* src = cells.data() + (static_cast<size_t>(by + cy) * ccols + bx + cx) * kBins;
-            std::copy(src, src + kBins, hist + (cx * kBlockCells + cy) * kBins);
-          }
-        normalizeL2Hys(hist, params_.l2hys_threshold);
-      }
+    cellSharedBlocks(g, params_.l2hys_threshold, used_w, used_h, grid);
   }
   grid.finish();
   return grid;

@@ -123,6 +123,82 @@ void CloudFilter::compute(const RgbdFrame& frame, FilteredCloud& out) const {
   }
 }
 
+namespace {
+
+// First pass: depth on the grid (every step-th pixel), metres; NaN = none or outside [zmin, zmax].
+std::vector<float> gridDepth(const cv::Mat& depth, int step, int gw, int gh, float zmin, float zmax) {
+  std::vector<float> z(static_cast<size_t>(gw) * gh, kNaN);
+  for (int r = 0; r < gh; ++r) {
+    const uint16_t* row = depth.ptr<uint16_t>(r * step);
+    for (int c = 0; c < gw; ++c) {
+      const float d = row[c * step] * 0.001f;
+      if (d > 0 && d >= zmin && d <= zmax) z[r * gw + c] = d;
+    }
+  }
+  return z;
+}
+
+// Second pass: smoothing across continuous surfaces only: a neighbour joins the mean when its
+// depth is within disc * z, so object edges stay sharp. ref > 0: the window grows with depth.
+std::vector<float> smoothDepth(const std::vector<float>& z, int gw, int gh, int k0, float disc, float ref) {
+  std::vector<float> zs = z;
+  if (k0 <= 0) return zs;
+  for (int r = 0; r < gh; ++r) {
+    for (int c = 0; c < gw; ++c) {
+      const float z0 = z[r * gw + c];
+      if (!std::isfinite(z0)) continue;
+      // A grown window is sampled every `s` pixels (2 * smooth_radius + 1 samples a side):
+      // the cost stays near the fixed window's while the span follows depth.
+      const int k = adaptiveRadius(k0, z0, ref, kMaxAdaptiveSmooth);
+      const int s = std::max(1, k / k0);
+      const int ks = (k / s) * s;
+      const float tol = disc * z0;
+      float sum = 0;
+      int n = 0;
+      for (int dr = -ks; dr <= ks; dr += s) {
+        if (r + dr < 0 || r + dr >= gh) continue;
+        const float* zr = &z[(r + dr) * gw];
+        for (int dc = -ks; dc <= ks; dc += s) {
+          if (c + dc < 0 || c + dc >= gw) continue;
+          const float zn = zr[c + dc];
+          if (std::fabs(zn - z0) <= tol) {  // false for NaN
+            sum += zn;
+            ++n;
+          }
+        }
+      }
+      zs[r * gw + c] = sum / n;
+    }
+  }
+  return zs;
+}
+
+// Third pass: the smoothed grid as an organized cloud with the pixels' colour (grey without colour).
+void backProjectGrid(const RgbdFrame& frame, const std::vector<float>& zs, int gw, int gh, int step, Cloud& cloud) {
+  cloud.width = gw;
+  cloud.height = gh;
+  cloud.is_dense = false;
+  cloud.points.resize(static_cast<size_t>(gw) * gh);
+  const bool has_color = !frame.color.empty();
+  for (int r = 0; r < gh; ++r) {
+    for (int c = 0; c < gw; ++c) {
+      CloudPoint& p = cloud.points[r * gw + c];
+      const float d = zs[r * gw + c];
+      if (!std::isfinite(d)) {
+        setInvalid(p);
+        continue;
+      }
+      const Eigen::Vector3f xyz = frame.camera.backProject(c * step, r * step, d);
+      p.x = xyz.x();
+      p.y = xyz.y();
+      p.z = xyz.z();
+      p.rgba = has_color ? packRgb(frame.color.at<cv::Vec3b>(r * step, c * step)) : 0x808080u;
+    }
+  }
+}
+
+}  // namespace
+
 void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const {
   if (!out.cloud || out.cloud.use_count() > 1) out.cloud.reset(new Cloud);
   out.camera = frame.camera;
@@ -140,71 +216,12 @@ void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const 
   const int step = params_.grid_step;
   const int gw = (frame.depth.cols + step - 1) / step;
   const int gh = (frame.depth.rows + step - 1) / step;
-  // Depth on the grid, metres; NaN = none.
-  std::vector<float> z(static_cast<size_t>(gw) * gh, kNaN);
-  const float zmin = static_cast<float>(params_.min_depth), zmax = static_cast<float>(params_.max_depth);
-  for (int r = 0; r < gh; ++r) {
-    const uint16_t* row = frame.depth.ptr<uint16_t>(r * step);
-    for (int c = 0; c < gw; ++c) {
-      const float d = row[c * step] * 0.001f;
-      if (d > 0 && d >= zmin && d <= zmax) z[r * gw + c] = d;
-    }
-  }
-  // Smoothing across continuous surfaces only: a neighbour joins the mean
-  // when its depth is within discontinuity * z, so object edges stay sharp.
-  std::vector<float> zs = z;
-  const int k0 = params_.smooth_radius;
-  const float disc = static_cast<float>(params_.discontinuity);
   const float ref = params_.depth_adaptive ? static_cast<float>(params_.reference_depth_m) : 0.f;
-  if (k0 > 0) {
-    for (int r = 0; r < gh; ++r) {
-      for (int c = 0; c < gw; ++c) {
-        const float z0 = z[r * gw + c];
-        if (!std::isfinite(z0)) continue;
-        // A grown window is sampled every `s` pixels (2 * smooth_radius + 1 samples a side):
-        // the cost stays near the fixed window's while the span follows depth.
-        const int k = adaptiveRadius(k0, z0, ref, kMaxAdaptiveSmooth);
-        const int s = std::max(1, k / k0);
-        const int ks = (k / s) * s;
-        const float tol = disc * z0;
-        float sum = 0;
-        int n = 0;
-        for (int dr = -ks; dr <= ks; dr += s) {
-          if (r + dr < 0 || r + dr >= gh) continue;
-          const float* zr = &z[(r + dr) * gw];
-          for (int dc = -ks; dc <= ks; dc += s) {
-            if (c + dc < 0 || c + dc >= gw) continue;
-            const float zn = zr[c + dc];
-            if (std::fabs(zn - z0) <= tol) {  // false for NaN
-              sum += zn;
-              ++n;
-            }
-          }
-        }
-        zs[r * gw + c] = sum / n;
-      }
-    }
-  }
-  out.cloud->width = gw;
-  out.cloud->height = gh;
-  out.cloud->is_dense = false;
-  out.cloud->points.resize(static_cast<size_t>(gw) * gh);
-  const bool has_color = !frame.color.empty();
-  for (int r = 0; r < gh; ++r) {
-    for (int c = 0; c < gw; ++c) {
-      CloudPoint& p = out.cloud->points[r * gw + c];
-      const float d = zs[r * gw + c];
-      if (!std::isfinite(d)) {
-        setInvalid(p);
-        continue;
-      }
-      const Eigen::Vector3f xyz = frame.camera.backProject(c * step, r * step, d);
-      p.x = xyz.x();
-      p.y = xyz.y();
-      p.z = xyz.z();
-      p.rgba = has_color ? packRgb(frame.color.at<cv::Vec3b>(r * step, c * step)) : 0x808080u;
-    }
-  }
+  const std::vector<float> z = gridDepth(frame.depth, step, gw, gh, static_cast<float>(params_.min_depth),
+                                         static_cast<float>(params_.max_depth));
+  const std::vector<float> zs =
+      smoothDepth(z, gw, gh, params_.smooth_radius, static_cast<float>(params_.discontinuity), ref);
+  backProjectGrid(frame, zs, gw, gh, step, *out.cloud);
   computeOrganizedNormals(*out.cloud, params_.normal_radius, params_.discontinuity, ref);
 }
 

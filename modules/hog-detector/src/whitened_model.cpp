@@ -169,78 +169,93 @@ nlohmann::json Model::toJson() const {
   return j;
 }
 
+namespace {
+
+Template templateFromJson(const nlohmann::json& t, int descriptor_length, const std::string& file) {
+  Template tp;
+  tp.name = key(t, "name", file).get<std::string>();
+  tp.offset = key(t, "offset", file).get<float>();
+  tp.norm = key(t, "norm", file).get<float>();
+  tp.examples = t.value("examples", 1);
+  const auto w = key(t, "w", file).get<std::vector<float>>();
+  if (static_cast<int>(w.size()) != descriptor_length)
+    bad(file, "template '" + tp.name + "' has " + std::to_string(w.size()) + " weights, the window needs " +
+                  std::to_string(descriptor_length));
+  if (!(tp.norm > 0) || !std::isfinite(tp.offset)) bad(file, "template '" + tp.name + "' has a bad norm or offset");
+  tp.w = Eigen::Map<const Eigen::VectorXf>(w.data(), static_cast<Eigen::Index>(w.size()));
+  if (!tp.w.allFinite()) bad(file, "template '" + tp.name + "' has non-finite weights");
+  return tp;
+}
+
+GaussianRatio shapeFromJson(const nlohmann::json& g, const std::string& file) {
+  GaussianRatio r;
+  r.feature = key(g, "feature", file).get<std::string>();
+  r.pos_mean = key(g, "pos_mean", file).get<double>();
+  r.pos_sd = key(g, "pos_sd", file).get<double>();
+  r.neg_mean = key(g, "neg_mean", file).get<double>();
+  r.neg_sd = key(g, "neg_sd", file).get<double>();
+  r.clamp = g.value("clamp", 5.0);
+  if (!(r.pos_sd > 0) || !(r.neg_sd > 0)) bad(file, "shape feature '" + r.feature + "' has a standard deviation <= 0");
+  return r;
+}
+
+Combiner combinerFromJson(const nlohmann::json& c, const std::string& file) {
+  Combiner cb;
+  cb.terms = parseTerms(key(c, "terms", file).get<std::string>());
+  cb.weights = key(c, "weights", file).get<std::array<double, 3>>();
+  cb.bias = key(c, "bias", file).get<double>();
+  cb.threshold = key(c, "threshold", file).get<double>();
+  cb.margin_weight = c.value("margin_weight", 0.0);  // absent in models before the margin term
+  if (!std::isfinite(cb.margin_weight)) bad(file, "margin_weight must be finite");
+  cb.train_recall = c.value("train_recall", 0.0);
+  cb.train_fp_per_frame = c.value("train_fp_per_frame", 0.0);
+  if (c.contains("forest"))  // absent in logistic models
+    cb.forest = SegmentForest::fromText(unpackText(c.at("forest"), file),
+                                        static_cast<int>(forestInput(cb.terms, {}).size()), file);
+  return cb;
+}
+
+// The window geometry and the background statistics.
+void windowAndBackgroundFromJson(const nlohmann::json& j, const std::string& file, Model& m) {
+  m.window_cells = key(j, "window_cells", file).get<int>();
+  m.margin_cells = key(j, "margin_cells", file).get<int>();
+  m.box_scales = key(j, "box_scales", file).get<std::vector<double>>();
+  m.lambda = key(j, "lambda", file).get<double>();
+  m.blur_sigma = j.value("blur_sigma", 0.0);  // absent in models before the blur
+  if (!(m.blur_sigma >= 0 && m.blur_sigma <= 8)) bad(file, "blur_sigma must be in [0, 8] pixels");
+  if (m.window_cells < 3 || m.window_cells > 16) bad(file, "window_cells must be in 3..16");
+  if (m.margin_cells < 0 || m.margin_cells > 8) bad(file, "margin_cells must be in 0..8");
+  if (m.box_scales.empty()) bad(file, "box_scales is empty");
+  for (double s : m.box_scales)
+    if (!(s >= 0.5 && s <= 4)) bad(file, "box_scales must be in [0.5, 4]");
+  const auto& bg = key(j, "background", file);
+  const auto mean = key(bg, "mean", file).get<std::vector<double>>();
+  const auto cov0 = key(bg, "cov0", file).get<std::vector<double>>();
+  if (mean.size() != static_cast<size_t>(kBlockLength)) bad(file, "background mean must have 36 values");
+  if (cov0.size() != static_cast<size_t>(kBlockLength * kBlockLength)) bad(file, "background cov0 must have 36x36 values");
+  m.background_mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), kBlockLength);
+  m.background_cov0 = Eigen::Map<const Eigen::MatrixXd>(cov0.data(), kBlockLength, kBlockLength);
+}
+
+}  // namespace
+
 Model Model::fromJson(const nlohmann::json& j, const std::string& file) {
   Model m;
   try {
     if (!j.is_object() || j.value("format", "") != "rgbd-whitened-hog-model")
       bad(file, "not a whitened-hog model (format must be 'rgbd-whitened-hog-model')");
     if (j.value("version", 0) != 1) bad(file, "unsupported version (this build reads version 1)");
-    m.window_cells = key(j, "window_cells", file).get<int>();
-    m.margin_cells = key(j, "margin_cells", file).get<int>();
-    m.box_scales = key(j, "box_scales", file).get<std::vector<double>>();
-    m.lambda = key(j, "lambda", file).get<double>();
-    m.blur_sigma = j.value("blur_sigma", 0.0);  // absent in models before the blur
-    if (!(m.blur_sigma >= 0 && m.blur_sigma <= 8)) bad(file, "blur_sigma must be in [0, 8] pixels");
-    if (m.window_cells < 3 || m.window_cells > 16) bad(file, "window_cells must be in 3..16");
-    if (m.margin_cells < 0 || m.margin_cells > 8) bad(file, "margin_cells must be in 0..8");
-    if (m.box_scales.empty()) bad(file, "box_scales is empty");
-    for (double s : m.box_scales)
-      if (!(s >= 0.5 && s <= 4)) bad(file, "box_scales must be in [0.5, 4]");
-    const auto& bg = key(j, "background", file);
-    const auto mean = key(bg, "mean", file).get<std::vector<double>>();
-    const auto cov0 = key(bg, "cov0", file).get<std::vector<double>>();
-    if (mean.size() != static_cast<size_t>(kBlockLength)) bad(file, "background mean must have 36 values");
-    if (cov0.size() != static_cast<size_t>(kBlockLength * kBlockLength)) bad(file, "background cov0 must have 36x36 values");
-    m.background_mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), kBlockLength);
-    m.background_cov0 = Eigen::Map<const Eigen::MatrixXd>(cov0.data(), kBlockLength, kBlockLength);
+    windowAndBackgroundFromJson(j, file, m);
     const auto& ts = key(j, "templates", file);
     if (!ts.is_array() || ts.empty()) bad(file, "no templates");
-    for (const auto& t : ts) {
-      Template tp;
-      tp.name = key(t, "name", file).get<std::string>();
-      tp.offset = key(t, "offset", file).get<float>();
-      tp.norm = key(t, "norm", file).get<float>();
-      tp.examples = t.value("examples", 1);
-      const auto w = key(t, "w", file).get<std::vector<float>>();
-      if (static_cast<int>(w.size()) != m.descriptorLength())
-        bad(file, "template '" + tp.name + "' has " + std::to_string(w.size()) + " weights, the window needs " +
-                      std::to_string(m.descriptorLength()));
-      if (!(tp.norm > 0) || !std::isfinite(tp.offset)) bad(file, "template '" + tp.name + "' has a bad norm or offset");
-      tp.w = Eigen::Map<const Eigen::VectorXf>(w.data(), static_cast<Eigen::Index>(w.size()));
-      if (!tp.w.allFinite()) bad(file, "template '" + tp.name + "' has non-finite weights");
-      m.templates.push_back(std::move(tp));
-    }
+    for (const auto& t : ts) m.templates.push_back(templateFromJson(t, m.descriptorLength(), file));
     const auto& sh = key(j, "shape", file);
     if (!sh.is_array() || sh.size() != 4) bad(file, "shape must list 4 features");
-    for (const auto& g : sh) {
-      GaussianRatio r;
-      r.feature = key(g, "feature", file).get<std::string>();
-      r.pos_mean = key(g, "pos_mean", file).get<double>();
-      r.pos_sd = key(g, "pos_sd", file).get<double>();
-      r.neg_mean = key(g, "neg_mean", file).get<double>();
-      r.neg_sd = key(g, "neg_sd", file).get<double>();
-      r.clamp = g.value("clamp", 5.0);
-      if (!(r.pos_sd > 0) || !(r.neg_sd > 0)) bad(file, "shape feature '" + r.feature + "' has a standard deviation <= 0");
-      m.shape.push_back(r);
-    }
+    for (const auto& g : sh) m.shape.push_back(shapeFromJson(g, file));
     m.colour_llr = key(j, "colour_llr", file).get<std::vector<double>>();
     if (m.colour_llr.size() != static_cast<size_t>(kColourBins))
       bad(file, "colour_llr must have " + std::to_string(kColourBins) + " values");
-    for (const auto& c : key(j, "combiners", file)) {
-      Combiner cb;
-      cb.terms = parseTerms(key(c, "terms", file).get<std::string>());
-      cb.weights = key(c, "weights", file).get<std::array<double, 3>>();
-      cb.bias = key(c, "bias", file).get<double>();
-      cb.threshold = key(c, "threshold", file).get<double>();
-      cb.margin_weight = c.value("margin_weight", 0.0);  // absent in models before the margin term
-      if (!std::isfinite(cb.margin_weight)) bad(file, "margin_weight must be finite");
-      cb.train_recall = c.value("train_recall", 0.0);
-      cb.train_fp_per_frame = c.value("train_fp_per_frame", 0.0);
-      if (c.contains("forest"))  // absent in logistic models
-        cb.forest = SegmentForest::fromText(unpackText(c.at("forest"), file),
-                                            static_cast<int>(forestInput(cb.terms, {}).size()), file);
-      m.combiners.push_back(cb);
-    }
+    for (const auto& c : key(j, "combiners", file)) m.combiners.push_back(combinerFromJson(c, file));
     if (m.combiners.empty()) bad(file, "no combiners");
     m.training = j.value("training", nlohmann::json::object());
   } catch (const nlohmann::json::exception& e) {

@@ -101,7 +101,8 @@ void addSourceOptions(CLI::App& app, Config& c) {
   app.add_option("--data-dir", c.data_dir, "The shared real data (default: the split config's data_dir)");
 }
 
-void addModelOptions(CLI::App& app, Config& c) {
+// The templates: how many, their window, blur and kind.
+void addTemplateOptions(CLI::App& app, Config& c) {
   t::TrainerOptions& o = c.trainer;
   app.add_option("--clusters", o.clusters, "Templates from the generated positives (k-means clusters; 0 = none)")
       ->capture_default_str()
@@ -137,6 +138,11 @@ void addModelOptions(CLI::App& app, Config& c) {
       ->check(CLI::PositiveNumber);
   app.add_option("--lambda", o.lambda_factor, "Regulariser: lambda = this x the mean variance of a HOG value")
       ->capture_default_str();
+}
+
+// The terms' weights and the threshold's objective.
+void addThresholdOptions(CLI::App& app, Config& c) {
+  t::TrainerOptions& o = c.trainer;
   app.add_option("--max-fp-rate", o.objective.max_fp_rate,
                  "Threshold choice: the most correct calibration frames with at most this many false positives per "
                  "frame without a bag (< 0: --fp-weight's trade-off instead)")
@@ -170,6 +176,10 @@ void addModelOptions(CLI::App& app, Config& c) {
       ->capture_default_str();
   app.add_option("--whitened-min-side", o.min_segment_side, "As hog-detector's: thinner segment boxes are not scored")
       ->capture_default_str();
+}
+
+void addCombinerOptions(CLI::App& app, Config& c) {
+  t::TrainerOptions& o = c.trainer;
   app.add_option("--combiner", o.combiner,
                  "How the terms combine: logistic (a weighted sum of the HOG, shape and colour terms) or forest (a "
                  "regression forest over their raw features; its threshold on held-out predictions, by scene)")
@@ -276,7 +286,9 @@ int main(int argc, char** argv) {
                "photos; writes a JSON model file for hog-detector --model / rgbd-eval --model"};
   Config c;
   addSourceOptions(app, c);
-  addModelOptions(app, c);
+  addTemplateOptions(app, c);
+  addThresholdOptions(app, c);
+  addCombinerOptions(app, c);
   rgbd::addFrameSegmenterOptions(app, c.segmenter);
   addEvaluateOptions(app, c);
   try {

@@ -3,6 +3,7 @@ add_library(rgbd_synth
   src/generator.cpp
   src/shading.cpp
   src/scene_builder.cpp
+  src/bag_mesh.cpp
   src/mesh_builders.cpp
   src/textures.cpp
   src/presets.cpp

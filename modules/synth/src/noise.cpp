@@ -144,19 +144,26 @@ double KinectNoiseSpec::sigmaAt(double z) const {
   return z * z / fb * sd;
 }
 
+namespace {
+
+// Noise off: the ideal depth rounded to millimetres (0 = none or beyond the format's 65 m).
+cv::Mat idealDepthMm(const cv::Mat& depth_m) {
+  cv::Mat out(depth_m.rows, depth_m.cols, CV_16UC1, cv::Scalar(0));
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    uint16_t* o = out.ptr<uint16_t>(v);
+    for (int u = 0; u < depth_m.cols; ++u)
+      if (z[u] > 0 && std::isfinite(z[u]) && z[u] < 65.0f) o[u] = static_cast<uint16_t>(std::lround(z[u] * 1000.0f));
+  }
+  return out;
+}
+
+}  // namespace
+
 cv::Mat KinectNoiseModel::applyDepth(const cv::Mat& depth_m, uint64_t seed) const {
   if (depth_m.type() != CV_32FC1) throw std::invalid_argument("applyDepth: depth must be CV_32FC1 metres");
+  if (!spec_.enabled) return idealDepthMm(depth_m);
   const int w = depth_m.cols, h = depth_m.rows;
-  if (!spec_.enabled) {
-    cv::Mat out(h, w, CV_16UC1, cv::Scalar(0));
-    for (int v = 0; v < h; ++v) {
-      const float* z = depth_m.ptr<float>(v);
-      uint16_t* o = out.ptr<uint16_t>(v);
-      for (int u = 0; u < w; ++u)
-        if (z[u] > 0 && std::isfinite(z[u]) && z[u] < 65.0f) o[u] = static_cast<uint16_t>(std::lround(z[u] * 1000.0f));
-    }
-    return out;
-  }
   cv::Mat out(h, w, CV_16UC1);  // every pixel is written below
   const float fb = static_cast<float>(spec_.baseline_m * spec_.ir_focal_px);
   const int dx = spec_.misregistration_dx, dy = spec_.misregistration_dy;

@@ -76,6 +76,14 @@ Mesh makeBox(const Vec3& half);                                  ///< centred at
 Mesh makeCylinder(float radius, float height, int segments, bool caps);  ///< base at y = 0
 Mesh makeGrid(int nu, int nv, const std::function<Vec3(float, float)>& surface, bool wrap_u);
 Mesh makeTube(const std::vector<Vec3>& centre, const Vec3& side, float width, float thickness);
+/// One mesh of a backpack (bag_mesh.cpp) and what it is, for its material.
+struct BagPart {
+  Mesh mesh;
+  enum Kind { kBody, kPocket, kLid, kStrap, kBuckle } kind;
+};
+/// A backpack's parts in its own frame (standing, foot at y = 0, front towards -z), in the order
+/// body, pocket, lid, front straps and buckles, shoulder straps, handle. wrinkle_seed: the creases.
+std::vector<BagPart> bagParts(const BagSpec& bag, uint64_t wrinkle_seed);
 Mat3 yawMatrix(float yaw_deg);
 Mat3 axisAngle(const Vec3& axis, float deg);
 

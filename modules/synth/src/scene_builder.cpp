@@ -1,6 +1,5 @@
 // Builds the office of a SequenceSpec: furniture from the spec, clutter and
-// posters from the seed, backpacks as deformed superquadrics with a pocket,
-// a lid, straps and a handle.
+// posters from the seed, backpacks (bag_mesh.cpp's parts) with their textures and pose.
 #include <algorithm>
 #include <cmath>
 
@@ -9,17 +8,6 @@
 
 namespace rgbd::synth {
 namespace {
-
-float spow(float x, float e) { return std::copysign(std::pow(std::fabs(x), e), x); }
-
-/// Flips a closed mesh whose triangles wind inwards (signed volume < 0).
-void orientOutward(Mesh& m) {
-  double vol = 0;
-  for (const auto& t : m.tri) vol += m.pos[t[0]].dot(m.pos[t[1]].cross(m.pos[t[2]]));
-  if (vol >= 0) return;
-  for (auto& t : m.tri) std::swap(t[1], t[2]);
-  for (Vec3& n : m.nrm) n = -n;
-}
 
 Vec3 colour(double r, double g, double b) { return Vec3(static_cast<float>(r), static_cast<float>(g), static_cast<float>(b)); }
 
@@ -254,109 +242,23 @@ class Builder {
   }
 
   void bag(const BagSpec& b, int id) {
-    const float s = b.scale, full = std::clamp(b.fullness, 0.0f, 1.0f);
-    const float a = 0.16f * s, hb = 0.22f * s, c = (0.06f + 0.05f * full) * s;
-    const float e1 = 0.42f, e2 = 0.32f + 0.25f * (1 - full);
-    const float bulge = 0.35f * full + 0.1f;
-    const float wrinkle = (0.002f + 0.007f * (1 - full)) * s;
-    const uint64_t wseed = rng_.next();
-    const float wph1 = static_cast<float>((wseed & 0xff) / 40.0), wph2 = static_cast<float>(((wseed >> 8) & 0xff) / 40.0);
-    auto body = [&](float u, float v) -> Vec3 {
-      const float w = 6.2832f * u - 3.1416f, e = 1.5708f - 3.1416f * v;
-      float X = a * spow(std::cos(e), e1) * spow(std::cos(w), e2);
-      float Y = hb * spow(std::sin(e), e1);
-      float Z = c * spow(std::cos(e), e1) * spow(std::sin(w), e2);
-      const float yn = Y / hb;
-      X *= 1 - 0.12f * std::max(0.0f, yn) + 0.08f * (1 - full) * std::max(0.0f, -yn);  // rounded top, sagging bottom
-      Z *= 1 - 0.35f * (1 - full) * std::max(0.0f, yn);
-      if (Z < 0) Z -= bulge * c * std::max(0.0f, 1 - (X / a) * (X / a)) * std::max(0.0f, 1 - yn * yn);
-      // Creases of the fabric: a radial displacement (larger when slack).
-      const float r = std::sqrt(X * X + Z * Z) + 1e-6f;
-      const float k = wrinkle * std::sin(23.0f * u + 3.0f * std::sin(7.0f * v + wph1)) * std::sin(11.0f * v + wph2);
-      X += k * X / r;
-      Z += k * Z / r;
-      return Vec3(X, Y + hb, Z);
-    };
-    std::vector<Mesh> parts;
-    std::vector<int> part_mat;
-    Mesh m = makeGrid(48, 24, body, true);
-    orientOutward(m);
-    parts.push_back(std::move(m));
-    part_mat.push_back(mat(Vec3(1, 1, 1), s_->addTexture(backpackTexture(b, spec_.photo, rng_.next()))));
-
-    // The front surface depth of the body at height y (local), sampled along the front centre line.
-    auto frontZ = [&](float y) {
-      const float yn = std::clamp((y - hb) / hb, -0.999f, 0.999f);
-      const float e = std::asin(spow(yn, 1.0f / e1));
-      const float v = (1.5708f - e) / 3.1416f;
-      return body(0.25f, v).z();
-    };
-    // Front pocket, lower front.
-    const float pa = 0.12f * s, pb = 0.09f * s, pc = (0.02f + 0.025f * full) * s;
-    const float py = 0.13f * s;
-    const float pz = frontZ(py) + pc * 0.35f;
-    Mesh pocket = makeGrid(32, 14, [&](float u, float v) {
-      const float w = 6.2832f * u - 3.1416f, e = 1.5708f - 3.1416f * v;
-      return Vec3(pa * spow(std::cos(e), 0.5f) * spow(std::cos(w), 0.4f), py + pb * spow(std::sin(e), 0.5f),
-                  pz + pc * spow(std::cos(e), 0.5f) * spow(std::sin(w), 0.4f));
-    }, true);
-    orientOutward(pocket);
+    std::vector<BagPart> parts = bagParts(b, rng_.next());
+    // Materials in the order the parts come (textures draw from rng_ in this order).
+    const int body_mat = mat(Vec3(1, 1, 1), s_->addTexture(backpackTexture(b, spec_.photo, rng_.next())));
     const Vec3 zip = b.accent * 0.5f + Vec3(0.02f, 0.02f, 0.02f);
-    parts.push_back(std::move(pocket));
-    part_mat.push_back(mat(Vec3(1, 1, 1), s_->addTexture(pocketTexture(b.accent, zip, rng_.next()))));
-    auto pocketFrontZ = [&](float x, float y) {
-      const float dy = (y - py) / pb, dx = x / pa;
-      const float q = 1 - dy * dy - dx * dx;
-      return q > 0 ? pz - pc * std::sqrt(q) : 1e9f;
-    };
-    // Lid over the top, tilted forward.
-    const float fa = 0.15f * s, fb = 0.028f * s, fc = c * 1.05f + 0.01f * s;
-    Mesh lid = makeGrid(32, 10, [&](float u, float v) {
-      const float w = 6.2832f * u - 3.1416f, e = 1.5708f - 3.1416f * v;
-      return Vec3(fa * spow(std::cos(e), 0.6f) * spow(std::cos(w), 0.35f), fb * spow(std::sin(e), 0.6f),
-                  fc * spow(std::cos(e), 0.6f) * spow(std::sin(w), 0.35f));
-    }, true);
-    orientOutward(lid);
-    lid.transform(axisAngle(Vec3(1, 0, 0), 12), Vec3(0, 2 * hb * (1 - 0.08f * (1 - full)) - 0.02f * s, -0.012f * s));
-    parts.push_back(std::move(lid));
-    part_mat.push_back(mat(Vec3(1, 1, 1), s_->addTexture(pocketTexture(b.accent, zip, rng_.next()))));
-    // Compression straps down the front, over the pocket, with buckles.
+    const int pocket_mat = mat(Vec3(1, 1, 1), s_->addTexture(pocketTexture(b.accent, zip, rng_.next())));
+    const int lid_mat = mat(Vec3(1, 1, 1), s_->addTexture(pocketTexture(b.accent, zip, rng_.next())));
     const int strap_mat = mat(Vec3(1, 1, 1), s_->addTexture(webbingTexture(b.straps)));
-    for (int sx = -1; sx <= 1; sx += 2) {
-      const float x = sx * 0.065f * s;
-      std::vector<Vec3> line;
-      for (int i = 0; i <= 14; ++i) {
-        const float y = 2 * hb * 0.86f - i * (2 * hb * 0.86f - 0.03f * s) / 14;
-        const float z = std::min(frontZ(y) * std::sqrt(std::max(0.05f, 1 - (x / a) * (x / a))), pocketFrontZ(x, y)) - 0.005f * s;
-        line.emplace_back(x, y, z);
+    auto materialOf = [&](BagPart::Kind k) {
+      switch (k) {
+        case BagPart::kBody: return body_mat;
+        case BagPart::kPocket: return pocket_mat;
+        case BagPart::kLid: return lid_mat;
+        case BagPart::kStrap: return strap_mat;
+        case BagPart::kBuckle: break;
       }
-      parts.push_back(makeTube(line, Vec3(1, 0, 0), 0.025f * s, 0.004f * s));
-      part_mat.push_back(strap_mat);
-      Mesh buckle = makeBox(Vec3(0.017f * s, 0.012f * s, 0.004f * s));
-      const Vec3 bp = line[5];
-      buckle.transform(Mat3::Identity(), bp - Vec3(0, 0, 0.004f * s));
-      parts.push_back(std::move(buckle));
-      part_mat.push_back(dark_metal_);
-    }
-    // Shoulder straps on the back, looping out, and a grab handle on top.
-    for (int sx = -1; sx <= 1; sx += 2) {
-      std::vector<Vec3> line;
-      for (int i = 0; i <= 12; ++i) {
-        const float f = i / 12.0f;
-        line.emplace_back(sx * (0.07f + 0.03f * f) * s, 2 * hb * (0.85f - 0.78f * f), c * 0.9f + 0.05f * s * std::sin(3.1416f * f));
-      }
-      parts.push_back(makeTube(line, Vec3(1, 0, 0), 0.055f * s, 0.015f * s));
-      part_mat.push_back(strap_mat);
-    }
-    {
-      std::vector<Vec3> line;
-      for (int i = 0; i <= 8; ++i) {
-        const float f = i / 8.0f;
-        line.emplace_back((f - 0.5f) * 0.08f * s, 2 * hb - 0.01f * s + 0.035f * s * std::sin(3.1416f * f), c * 0.4f);
-      }
-      parts.push_back(makeTube(line, Vec3(0, 0, 1), 0.02f * s, 0.006f * s));
-      part_mat.push_back(strap_mat);
-    }
+      return dark_metal_;
+    };
 
     // Pose, yaw, support.
     Mat3 pose = Mat3::Identity();
@@ -374,14 +276,14 @@ class Builder {
     }
     const Mat3 r = yawMatrix(yaw) * pose;
     float ymin = 1e9f;
-    for (Mesh& p : parts) {
-      p.transform(r, Vec3::Zero());
-      for (const Vec3& q : p.pos) ymin = std::min(ymin, q.y());
+    for (BagPart& p : parts) {
+      p.mesh.transform(r, Vec3::Zero());
+      for (const Vec3& q : p.mesh.pos) ymin = std::min(ymin, q.y());
     }
     const Vec3 t = base - Vec3(0, ymin, 0);
-    for (size_t i = 0; i < parts.size(); ++i) {
-      parts[i].transform(Mat3::Identity(), t);
-      add(std::move(parts[i]), part_mat[i], id);
+    for (BagPart& p : parts) {
+      p.mesh.transform(Mat3::Identity(), t);
+      add(std::move(p.mesh), materialOf(p.kind), id);
     }
     s_->bag_count = id;
     keep_clear_.push_back(Vec2(base.x(), base.z()));

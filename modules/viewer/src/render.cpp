@@ -278,19 +278,20 @@ Eigen::Vector3f markerPosition(const RgbdFrame& frame, const Segmentation* segme
   return frame.camera.backProject(c.x, c.y, z);
 }
 
-cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation, const DetectionList* detections,
-                        const CloudViewOptions& o) {
-  const VirtualCamera cam = makeVirtualCamera(frame, o);
-  cv::Mat img(cam.height, cam.width, CV_8UC3, scalar(o.background));
-  cv::Mat zbuf(cam.height, cam.width, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+namespace {
+
+struct Splat {  ///< one back-projected depth pixel, drawn as a square
+  float u, v, z;
+  int size;
+  cv::Vec3b color;
+};
+
+// First pass: every step-th depth pixel in range (and segmented, unless show_unsegmented),
+// seen from the virtual camera, coloured by its segment and lit by its normal.
+std::vector<Splat> cloudSplats(const RgbdFrame& frame, const Segmentation* segmentation, const VirtualCamera& cam,
+                               const CloudViewOptions& o) {
   const bool labelled = usableLabels(segmentation);
   const int step = std::max(1, o.point_step);
-
-  struct Splat {
-    float u, v, z;
-    int size;
-    cv::Vec3b color;
-  };
   std::vector<Splat> splats;
   if (!frame.depth.empty() && frame.depth.type() == CV_16UC1) {
     splats.reserve(size_t(frame.depth.rows / step + 1) * size_t(frame.depth.cols / step + 1));
@@ -332,6 +333,12 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
       }
     }
   }
+  return splats;
+}
+
+// Second pass: the splats, z-buffered, darker with depth.
+void drawSplats(const std::vector<Splat>& splats, const CloudViewOptions& o, const VirtualCamera& cam, cv::Mat& img) {
+  cv::Mat zbuf(cam.height, cam.width, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   float zmin = std::numeric_limits<float>::infinity(), zmax = -zmin;
   for (const Splat& s : splats) {
     zmin = std::min(zmin, s.z);
@@ -353,8 +360,10 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
         }
     }
   }
+}
 
-  const Eigen::Vector3f marker = markerPosition(frame, segmentation, detections);
+// The detection's (or the nearest segment's) position as a shaded sphere.
+void drawMarker(const Eigen::Vector3f& marker, const CloudViewOptions& o, const VirtualCamera& cam, cv::Mat& img) {
   double mu, mv, mz;
   if (marker.allFinite() && cam.project(marker, mu, mv, mz)) {
     // Shaded as a sphere lit from the viewer: brightest (exactly sphere_color) at its centre.
@@ -370,6 +379,17 @@ cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation
                                             cv::saturate_cast<uchar>(o.sphere_color[2] * shade));
       }
   }
+}
+
+}  // namespace
+
+cv::Mat renderCloudView(const RgbdFrame& frame, const Segmentation* segmentation, const DetectionList* detections,
+                        const CloudViewOptions& o) {
+  const VirtualCamera cam = makeVirtualCamera(frame, o);
+  cv::Mat img(cam.height, cam.width, CV_8UC3, scalar(o.background));
+  const std::vector<Splat> splats = cloudSplats(frame, segmentation, cam, o);
+  drawSplats(splats, o, cam, img);
+  drawMarker(markerPosition(frame, segmentation, detections), o, cam, img);
   char buf[96];
   std::snprintf(buf, sizeof(buf), "yaw %.0f  pitch %.0f  %zu points", o.yaw_deg, o.pitch_deg, splats.size());
   outlinedText(img, buf, {6, cam.height - 8}, 0.45);

@@ -278,12 +278,12 @@ std::string validate(const detection_list_t& m) {
     if (d.method < detection_t::METHOD_IMAGE_ONLY || d.method > kLastDetectionMethod)
       return which + " has unknown method " + std::to_string(d.method);
     if (d.segment_id < 0) return which + " has a negative segment id";
-    if (!finite(d.score) || !finite(d.hog_score) || !finite(d.size_weight) || !finite(d.prototype_scale))
+    if (!finite(d.score) || !finite(d.raw_score) || !finite(d.weight) || !finite(d.template_scale))
       return which + " has a score that is not finite";
-    if (d.size_weight < 0 || d.size_weight > 1.0f + 1e-6f) return which + " size weight is outside [0, 1]";
+    if (d.weight < 0 || d.weight > 1.0f + 1e-6f) return which + " weight is outside [0, 1]";
     if (d.box_width < 1 || d.box_height < 1) return which + " box is empty";
     if (!finite(d.center_u) || !finite(d.center_v)) return which + " centre is not finite";
-    if (d.prototype < 0) return which + " has a negative prototype index";
+    if (d.template_index < 0) return which + " has a negative template index";
   }
   return "";
 }

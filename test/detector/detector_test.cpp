@@ -82,13 +82,13 @@ TEST(Detector, PastedPrototypeIsFoundByEveryScheme) {
       const bool on_grid = at.x % 8 == 0 && at.y % 8 == 0;
       // Off the grid a sliding window is up to 4 px from the truth and sees a shifted image.
       const double min_score = m == DetectionMethod::kTargetScaling ? 0.99 : on_grid ? 0.95 : 0.7;
-      std::cout << rgbd::methodName(m) << " at (" << at.x << "," << at.y << "): hog " << d.hog_score << " box "
+      std::cout << rgbd::methodName(m) << " at (" << at.x << "," << at.y << "): hog " << d.raw_score << " box "
                 << d.box << "\n";
-      EXPECT_GT(d.hog_score, min_score) << rgbd::methodName(m);
+      EXPECT_GT(d.raw_score, min_score) << rgbd::methodName(m);
       EXPECT_LT(centreDistance(d, scene.truth), on_grid ? 1.0 : 8.0) << rgbd::methodName(m);
       if (m != DetectionMethod::kImageOnly) {
         EXPECT_EQ(d.segment_id, 2);
-        EXPECT_FLOAT_EQ(d.size_weight, 1.0f);  // radius 0.15 m = the prior's mean
+        EXPECT_FLOAT_EQ(d.weight, 1.0f);  // radius 0.15 m = the prior's mean
         EXPECT_FLOAT_EQ(d.centroid.x(), 0.2f);
       } else {
         EXPECT_EQ(d.segment_id, 0);
@@ -96,9 +96,9 @@ TEST(Detector, PastedPrototypeIsFoundByEveryScheme) {
       }
       // Off the grid a slightly smaller scale can fit the shifted object better.
       if (on_grid) {
-        EXPECT_FLOAT_EQ(d.prototype_scale, 1.0f) << rgbd::methodName(m);
+        EXPECT_FLOAT_EQ(d.template_scale, 1.0f) << rgbd::methodName(m);
       }
-      EXPECT_FLOAT_EQ(d.score, d.hog_score * d.size_weight);
+      EXPECT_FLOAT_EQ(d.score, d.raw_score * d.weight);
     }
     // The first method decides `best`.
     EXPECT_EQ(list.best, rgbd::bestOf(list, DetectionMethod::kMultiScale));
@@ -117,10 +117,10 @@ TEST(Detector, MultiScaleFindsAShrunkenPrototype) {
   const rgbd::DetectionList list = detector.detect(scene.color, scene.segmentation);
   const Detection& multi = list.detections[rgbd::bestOf(list, DetectionMethod::kMultiScale)];
   const Detection& single = list.detections[rgbd::bestOf(list, DetectionMethod::kSingleScale)];
-  EXPECT_NEAR(multi.prototype_scale, 0.5f, 1e-6);
-  EXPECT_GT(multi.hog_score, 0.85f);
+  EXPECT_NEAR(multi.template_scale, 0.5f, 1e-6);
+  EXPECT_GT(multi.raw_score, 0.85f);
   EXPECT_LT(centreDistance(multi, scene.truth), 6.0);
-  EXPECT_GT(multi.hog_score, single.hog_score);  // scale 1 cannot match a half-size object
+  EXPECT_GT(multi.raw_score, single.raw_score);  // scale 1 cannot match a half-size object
 }
 
 TEST(Detector, SegmentSmallerThanWindowGetsOneCentredWindow) {
@@ -227,10 +227,10 @@ TEST(Detector, SizePriorWeights) {
     return Detection{};
   };
   const Detection wa = ofSegment(a, 2), wb = ofSegment(b, 2);
-  EXPECT_NEAR(wa.size_weight, std::exp(-2.0), 1e-6);
-  EXPECT_NEAR(wa.score, wa.hog_score * std::exp(-2.0), 1e-6);
-  EXPECT_FLOAT_EQ(wb.size_weight, 1.0f);
-  EXPECT_FLOAT_EQ(wa.hog_score, wb.hog_score);
+  EXPECT_NEAR(wa.weight, std::exp(-2.0), 1e-6);
+  EXPECT_NEAR(wa.score, wa.raw_score * std::exp(-2.0), 1e-6);
+  EXPECT_FLOAT_EQ(wb.weight, 1.0f);
+  EXPECT_FLOAT_EQ(wa.raw_score, wb.raw_score);
 }
 
 TEST(Detector, DeterministicAcrossCallsAndInstances) {

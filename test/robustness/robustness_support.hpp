@@ -94,9 +94,9 @@ inline std::string difference(const detection_list_t& a, const detection_list_t&
   if (a.best != b.best) return "best " + std::to_string(a.best) + " vs " + std::to_string(b.best);
   for (int i = 0; i < a.num_detections; ++i) {
     const detection_t &x = a.detections[i], &y = b.detections[i];
-    if (x.segment_id != y.segment_id || x.method != y.method || x.score != y.score || x.hog_score != y.hog_score ||
-        x.size_weight != y.size_weight || x.box_x != y.box_x || x.box_y != y.box_y || x.box_width != y.box_width ||
-        x.box_height != y.box_height || x.prototype != y.prototype || x.prototype_scale != y.prototype_scale || x.center_u != y.center_u ||
+    if (x.segment_id != y.segment_id || x.method != y.method || x.score != y.score || x.raw_score != y.raw_score ||
+        x.weight != y.weight || x.box_x != y.box_x || x.box_y != y.box_y || x.box_width != y.box_width ||
+        x.box_height != y.box_height || x.template_index != y.template_index || x.template_scale != y.template_scale || x.center_u != y.center_u ||
         x.center_v != y.center_v || !sameFloat(x.centroid[0], y.centroid[0]) || !sameFloat(x.centroid[1], y.centroid[1]) ||
         !sameFloat(x.centroid[2], y.centroid[2]))
       return "detection " + std::to_string(i) + " differs (score " + std::to_string(x.score) + " vs " +

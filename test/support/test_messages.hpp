@@ -112,9 +112,9 @@ inline detection_list_t makeDetections() {
     Detection d;
     d.segment_id = i + 1;
     d.method = DetectionMethod::kMultiScale;
-    d.hog_score = 0.5f + 0.1f * i;
-    d.size_weight = 0.9f;
-    d.score = d.hog_score * d.size_weight;
+    d.raw_score = 0.5f + 0.1f * i;
+    d.weight = 0.9f;
+    d.score = d.raw_score * d.weight;
     d.box = {10 * i, 5, 30, 40};
     d.centroid = {0.0f, 0.0f, 2.0f};
     list.detections.push_back(d);

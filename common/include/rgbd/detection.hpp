@@ -30,10 +30,10 @@ struct Detection {
   int segment_id = 0;  ///< 0 for image-only
   DetectionMethod method = DetectionMethod::kMultiScale;
   float score = 0.0f;
-  float hog_score = 0.0f;
-  float size_weight = 1.0f;
-  int prototype = 0;
-  float prototype_scale = 1.0f;
+  float raw_score = 0.0f;
+  float weight = 1.0f;
+  int template_index = 0;
+  float template_scale = 1.0f;
   cv::Rect box;  ///< frame pixels
   Eigen::Vector3f centroid = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   cv::Point2f center() const { return {box.x + box.width * 0.5f, box.y + box.height * 0.5f}; }

@@ -48,7 +48,7 @@ cv::Mat drawDetections(const rgbd::RgbdFrame& frame, const rgbd::DetectionList& 
       cv::circle(img, d.center(), 4, c, cv::FILLED);
       char buf[200];
       std::snprintf(buf, sizeof buf, "%s: %.3f (hog %.3f x size %.2f) s=%.1f seg %d%s", rgbd::methodName(m).c_str(),
-                    d.score, d.hog_score, d.size_weight, d.prototype_scale, d.segment_id,
+                    d.score, d.raw_score, d.weight, d.template_scale, d.segment_id,
                     labels.empty() ? "" : rgbd::centreInside(d.box, labels) ? " OK" : " miss");
       text = buf;
     }

@@ -105,10 +105,10 @@ std::vector<Detection> HogDetector::whitenedHypotheses(const cv::Mat& color, con
     d.segment_id = s.segment_id;
     d.method = DetectionMethod::kWhitenedHog;
     d.score = s.probability;
-    d.hog_score = s.hog;
-    d.size_weight = 1.0f;
-    d.prototype = s.prototype;
-    d.prototype_scale = s.box_scale;
+    d.raw_score = s.hog;
+    d.weight = 1.0f;
+    d.template_index = s.template_index;
+    d.template_scale = s.box_scale;
     d.box = s.box & cv::Rect(0, 0, color.cols, color.rows);
     if (d.box.empty()) d.box = by_id.at(s.segment_id)->bbox;
     d.centroid = by_id.at(s.segment_id)->centroid;
@@ -193,9 +193,9 @@ HogDetector::Slid HogDetector::slide(const hog::BlockGrid& grid, const cv::Rect&
   for (int cy = y0; cy <= y1; ++cy)
     for (int cx = x0; cx <= x1; ++cx) {
       const float s = windowScore(grid, sp, cx, cy);
-      if (s > best.hog_score) {
-        best.hog_score = s;
-        best.prototype_scale = static_cast<float>(sp.scale);
+      if (s > best.raw_score) {
+        best.raw_score = s;
+        best.template_scale = static_cast<float>(sp.scale);
         best.box = cv::Rect(cx * kCellSize, cy * kCellSize, wc * kCellSize, hc * kCellSize);
       }
     }
@@ -210,11 +210,11 @@ void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp
     for (int cx = 0; cx <= max_cx; ++cx) {
       Detection d;
       d.method = DetectionMethod::kImageOnly;
-      d.hog_score = windowScore(grid, sp, cx, cy);
-      d.score = d.hog_score;
-      d.size_weight = 1.0f;
-      d.prototype = prototype;
-      d.prototype_scale = static_cast<float>(sp.scale);
+      d.raw_score = windowScore(grid, sp, cx, cy);
+      d.score = d.raw_score;
+      d.weight = 1.0f;
+      d.template_index = prototype;
+      d.template_scale = static_cast<float>(sp.scale);
       d.box = cv::Rect(cx * kCellSize, cy * kCellSize, wc * kCellSize, hc * kCellSize);
       out.push_back(d);
     }
@@ -251,12 +251,12 @@ std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const
     Detection best;
     best.segment_id = seg.id;
     best.method = method;
-    best.hog_score = -1.0f;
+    best.raw_score = -1.0f;
     best.centroid = seg.centroid;
     bool any = false;
     for (size_t p = 0; p < prototypes_.size(); ++p) {
       const PreparedPrototype& pp = prototypes_[p];
-      const float before = best.hog_score;
+      const float before = best.raw_score;
       if (method == DetectionMethod::kTargetScaling) {
         // The largest centred part of the box with the prototype's aspect, resized to it.
         const cv::Size target = pp.unit.size;
@@ -270,9 +270,9 @@ std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const
         const hog::BlockGrid g = extractor_.compute(scaled);
         const float s = hog::windowIntersection(g, 0, 0, pp.unit.grid, pp.unit.sum);
         any = true;
-        if (s > best.hog_score) {
-          best.hog_score = s;
-          best.prototype_scale = 1.0f;
+        if (s > best.raw_score) {
+          best.raw_score = s;
+          best.template_scale = 1.0f;
           best.box = crop;
         }
       } else {
@@ -288,13 +288,13 @@ std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const
             if (sp.usable) note(slide(grid, box, sp, best));
         }
       }
-      if (best.hog_score > before) best.prototype = static_cast<int>(p);
+      if (best.raw_score > before) best.template_index = static_cast<int>(p);
     }
     if (!any) continue;
-    best.size_weight = params_.size_prior
+    best.weight = params_.size_prior
                            ? sizePriorWeight(seg.radius, params_.size_prior_mean_m, params_.size_prior_sd_m)
                            : 1.0f;
-    best.score = best.hog_score * best.size_weight;
+    best.score = best.raw_score * best.weight;
     out.push_back(best);
     ++stats_.hypotheses;
   }

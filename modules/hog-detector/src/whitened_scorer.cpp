@@ -105,7 +105,7 @@ SegmentScore Scorer::hogTerm(const cv::Mat& color, const cv::Rect& box) const {
           const float z = (tp.w.dot(x) - tp.offset) / tp.norm;
           if (z > best.hog) {
             best.hog = z;
-            best.prototype = static_cast<int>(t);
+            best.template_index = static_cast<int>(t);
             best.box_scale = static_cast<float>(s);
             const double wx = box.x + (cx - model_.margin_cells) * kCellSize * fx;
             const double wy = box.y + (cy - model_.margin_cells) * kCellSize * fy;

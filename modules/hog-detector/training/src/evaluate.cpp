@@ -56,12 +56,12 @@ EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<
           std::printf("none");
         } else {
           const rgbd::Detection& b = list.detections[list.best];
-          std::printf("p %.3f z %.1f at %d,%d %dx%d%s", b.score, b.hog_score, b.box.x, b.box.y, b.box.width,
+          std::printf("p %.3f z %.1f at %d,%d %dx%d%s", b.score, b.raw_score, b.box.x, b.box.y, b.box.width,
                       b.box.height, rgbd::centreInside(b.box, labels) ? " (bag)" : "");
         }
-        if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->hog_score);
+        if (on_bag) std::printf("; on the bag p %.3f z %.1f", on_bag->score, on_bag->raw_score);
         std::vector<float> zs;
-        for (const rgbd::Detection& d : list.detections) zs.push_back(d.hog_score);
+        for (const rgbd::Detection& d : list.detections) zs.push_back(d.raw_score);
         std::sort(zs.rbegin(), zs.rend());
         if (zs.size() > 1) std::printf("; z 2nd %.1f, median %.1f of %zu", zs[1], zs[zs.size() / 2], zs.size());
         std::printf("\n");

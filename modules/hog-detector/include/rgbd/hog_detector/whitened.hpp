@@ -177,7 +177,7 @@ Eigen::VectorXf windowVector(const hog::BlockGrid& grid, int bx, int by, int blo
 struct SegmentScore {
   int segment_id = 0;
   float hog = -1e9f;      ///< best z over templates, positions and box scales
-  int prototype = -1;
+  int template_index = -1;   ///< the best template
   float box_scale = 1.0f;
   cv::Rect box;           ///< the window in frame pixels
   float shape = 0, colour = 0;

@@ -3,6 +3,7 @@ add_library(rgbd_core
   src/camera_model.cpp
   src/compression.cpp
   src/detection_metrics.cpp
+  src/drawing.cpp
   src/frame_codec.cpp
   src/message_validation.cpp
   src/label_codec.cpp

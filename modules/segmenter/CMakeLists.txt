@@ -6,7 +6,7 @@ add_library(rgbd_segmenter src/segmenter.cpp src/segment_common.cpp src/plane_re
   src/grid_connect.cpp src/convex_merge.cpp src/paper_segmenter.cpp)
 target_include_directories(rgbd_segmenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_segmenter PUBLIC rgbd_cloud_codec rgbd_core ${PCL_LIBRARIES})
-target_sources(rgbd_segmenter PRIVATE src/label_overlay.cpp src/segmentation_eval.cpp)
+target_sources(rgbd_segmenter PRIVATE src/segmentation_eval.cpp)
 
 # PCL's own segmentations as comparators (eval, benchmarks).
 add_library(rgbd_segment_comparators src/pcl_comparators.cpp)

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/label_overlay.hpp"
+#include "rgbd/drawing.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
 #include "synthetic_scene.hpp"
 
@@ -45,7 +45,7 @@ void expectTwoBoxes(const rgbd::synthetic::SyntheticScene& scene, const rgbd::Se
   gt.setTo(30, scene.truth == 3);
   const cv::Mat labels = rgbd::fullResolutionLabels(seg, scene.frame.depth);
   if (const char* dump = std::getenv("RGBD_DUMP_OVERLAY"))  // to look at a failure
-    cv::imwrite(std::string(dump) + (seg.paper_mode ? "_paper.png" : "_fast.png"), rgbd::overlayLabels(scene.frame.color, labels));
+    cv::imwrite(std::string(dump) + (seg.paper_mode ? "_paper.png" : "_fast.png"), rgbd::overlayLabelsBgr(scene.frame.color, labels));
   if (std::getenv("RGBD_DUMP_OVERLAY"))
     for (const auto& x : seg.segments)
       std::cerr << "segment " << x.id << " n=" << x.num_points << " bbox=" << x.bbox << " c=" << x.centroid.transpose() << "\n";

@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rgbd/drawing.hpp"
 #include "rgbd/evaluation/report.hpp"
 #include "rgbd/evaluation/table1.hpp"
 #include "rgbd/hog_detector/detector.hpp"
@@ -52,15 +53,9 @@ cv::Mat drawDetections(const rgbd::RgbdFrame& frame, const rgbd::DetectionList& 
                     labels.empty() ? "" : rgbd::centreInside(d.box, labels) ? " OK" : " miss");
       text = buf;
     }
-    const cv::Point at(6, 16 + 16 * line++);
-    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 3, cv::LINE_AA);
-    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
+    rgbd::outlinedText(img, text, cv::Point(6, 16 + 16 * line++), 0.45, c);
   }
-  if (!mode.empty()) {
-    const cv::Point at(6, img.rows - 8);
-    cv::putText(img, mode + " segmentation", at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 3, cv::LINE_AA);
-    cv::putText(img, mode + " segmentation", at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
-  }
+  if (!mode.empty()) rgbd::outlinedText(img, mode + " segmentation", cv::Point(6, img.rows - 8), 0.45, {255, 255, 255});
   cv::Mat bgr;
   cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
   return bgr;

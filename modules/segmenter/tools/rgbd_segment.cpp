@@ -11,7 +11,7 @@
 #include "rgbd/frame_t.hpp"
 #include "rgbd/message_validation.hpp"
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/label_overlay.hpp"
+#include "rgbd/drawing.hpp"
 #include "rgbd/pcd_frame.hpp"
 #include "rgbd/sequence_folder.hpp"
 
@@ -33,7 +33,7 @@ void segmentAndWrite(rgbd::FrameSegmenter& seg, const rgbd::RgbdFrame& frame, co
   const cv::Mat labels = rgbd::fullResolutionLabels(s, frame.depth);
   const std::string base = (fs::path(out.dir) / name).string();
   if (!cv::imwrite(base + ".png", labels)) throw std::runtime_error("cannot write " + base + ".png");
-  if (out.overlay && !cv::imwrite(base + "_overlay.png", rgbd::overlayLabels(frame.color, labels)))
+  if (out.overlay && !cv::imwrite(base + "_overlay.png", rgbd::overlayLabelsBgr(frame.color, labels)))
     throw std::runtime_error("cannot write " + base + "_overlay.png");
   ++out.frames;
   out.segments += static_cast<int>(s.segments.size());

@@ -12,7 +12,7 @@
 
 #include "rgbd/config.hpp"
 #include "rgbd/pipeline/frame_segmenter.hpp"
-#include "rgbd/segmenter/label_overlay.hpp"
+#include "rgbd/drawing.hpp"
 #include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
@@ -101,10 +101,10 @@ void writeOverlays(const std::string& path, const rgbd::RgbdFrame& frame, const 
                    const std::vector<std::pair<std::string, cv::Mat>>& preds) {
   cv::Mat gt_only = gt.clone();
   gt_only.setTo(0, gt < 20);  // the table (1-9) is not scored
-  std::vector<cv::Mat> tiles{rgbd::overlayLabels(frame.color, gt_only)};
+  std::vector<cv::Mat> tiles{rgbd::overlayLabelsBgr(frame.color, gt_only)};
   cv::putText(tiles[0], "ground truth", {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2);
   for (const auto& [title, pred] : preds) {
-    tiles.push_back(rgbd::overlayLabels(frame.color, pred));
+    tiles.push_back(rgbd::overlayLabelsBgr(frame.color, pred));
     cv::putText(tiles.back(), title, {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2);
   }
   cv::Mat out;

@@ -14,22 +14,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 cv::Scalar scalar(const cv::Vec3b& c) { return cv::Scalar(c[0], c[1], c[2]); }
 
-cv::Vec3b hsvToRgb(double hue_deg, double s, double v) {
-  const double c = v * s;
-  const double hp = std::fmod(hue_deg, 360.0) / 60.0;
-  const double x = c * (1.0 - std::fabs(std::fmod(hp, 2.0) - 1.0));
-  double r = 0, g = 0, b = 0;
-  if (hp < 1) { r = c; g = x; }
-  else if (hp < 2) { r = x; g = c; }
-  else if (hp < 3) { g = c; b = x; }
-  else if (hp < 4) { g = x; b = c; }
-  else if (hp < 5) { r = x; b = c; }
-  else { r = c; b = x; }
-  const double m = v - c;
-  return {cv::saturate_cast<uchar>((r + m) * 255.0), cv::saturate_cast<uchar>((g + m) * 255.0),
-          cv::saturate_cast<uchar>((b + m) * 255.0)};
-}
-
 // Segment colours are asked for per point: cache them per id.
 class Palette {
  public:
@@ -92,12 +76,6 @@ void boxCaption(cv::Mat& img, const cv::Rect& box, const std::string& text, cons
   cv::putText(img, text, {strip.x + 2, strip.y + ts.height + 2}, cv::FONT_HERSHEY_SIMPLEX, scale, fg, 1, cv::LINE_AA);
 }
 
-// Light text with a dark outline, legible over any picture.
-void outlinedText(cv::Mat& img, const std::string& text, cv::Point at, double scale) {
-  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
-}
-
 std::string scoreText(const Detection& d) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%s %.2f", methodName(d.method).c_str(), d.score);
@@ -156,17 +134,6 @@ cv::Mat fitHeight(const cv::Mat& img, int height) {
 }
 
 }  // namespace
-
-cv::Vec3b segmentColor(int id) {
-  if (id <= 0) return {0, 0, 0};
-  // Golden-ratio steps spread consecutive ids around the hue circle; the band
-  // within 25 degrees of red is left out for the best detection.
-  const double h = std::fmod(id * 0.618033988749895, 1.0);
-  const double hue = 25.0 + h * 310.0;
-  const double sat = 0.55 + 0.4 * ((id * 7) % 5) / 4.0;
-  const double val = 0.95 - 0.2 * ((id * 3) % 3) / 2.0;
-  return hsvToRgb(hue, sat, val);
-}
 
 cv::Mat renderOverlay(const RgbdFrame& frame, const Segmentation* segmentation, const DetectionList* detections,
                       const std::vector<BoxLabel>& truth, const OverlayOptions& options) {

@@ -13,14 +13,15 @@
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/detection.hpp"
+#include "rgbd/drawing.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/sequence_folder.hpp"
 
 namespace rgbd::viewer {
 
-/// The colour of segment `id` (RGB): the same for an id in every frame and
+/// The colour of segment `id` (RGB; rgbd/drawing.hpp): the same for an id in every frame and
 /// every view, black for 0, never close to red (red marks the best detection).
-cv::Vec3b segmentColor(int id);
+using rgbd::segmentColor;
 
 
 /// How the colour-image overlay is drawn. Colours are RGB.

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "rgbd/detection_metrics.hpp"
@@ -66,10 +67,12 @@ EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<
         if (zs.size() > 1) std::printf("; z 2nd %.1f, median %.1f of %zu", zs[1], zs[zs.size() / 2], zs.size());
         std::printf("\n");
       }
-      if (list.best < 0) continue;
-      const bool ok = rgbd::centreInside(list.detections[list.best].box, labels);
-      if (!labels.empty() && ok) ++correct;
-      if (labels.empty()) ++fp_bagless;
+      // Table 1's outcome of the frame (detection_metrics.hpp), as rgbd-eval scores it.
+      std::optional<cv::Rect> best;
+      if (list.best >= 0) best = list.detections[static_cast<size_t>(list.best)].box;
+      const rgbd::FrameOutcome outcome = rgbd::classifyFrame(best, labels);
+      if (outcome == rgbd::FrameOutcome::kFound) ++correct;
+      if (labels.empty() && outcome == rgbd::FrameOutcome::kFalsePositive) ++fp_bagless;
     }
     std::printf("| %s | %d | %.2f | %d | %.2f | %.2f |\n", seq.name().c_str(), labelled,
                 labelled ? static_cast<double>(correct) / labelled : 0.0, bagless,

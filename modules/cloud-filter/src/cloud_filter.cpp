@@ -125,6 +125,17 @@ void CloudFilter::compute(const RgbdFrame& frame, FilteredCloud& out) const {
 
 namespace {
 
+// What a filtered cloud carries of its frame: camera, size, capture time, sequence number; and how it was made.
+void stampFrom(const RgbdFrame& frame, bool paper_mode, int grid_step, FilteredCloud& out) {
+  out.camera = frame.camera;
+  out.frame_width = frame.depth.cols;
+  out.frame_height = frame.depth.rows;
+  out.utime = frame.utime;
+  out.seq = frame.seq;
+  out.paper_mode = paper_mode;
+  out.grid_step = grid_step;
+}
+
 // First pass: depth on the grid (every step-th pixel), metres; NaN = none or outside [zmin, zmax].
 std::vector<float> gridDepth(const cv::Mat& depth, int step, int gw, int gh, float zmin, float zmax) {
   std::vector<float> z(static_cast<size_t>(gw) * gh, kNaN);
@@ -201,13 +212,7 @@ void backProjectGrid(const RgbdFrame& frame, const std::vector<float>& zs, int g
 
 void CloudFilter::computeFast(const RgbdFrame& frame, FilteredCloud& out) const {
   if (!out.cloud || out.cloud.use_count() > 1) out.cloud.reset(new Cloud);
-  out.camera = frame.camera;
-  out.frame_width = frame.depth.cols;
-  out.frame_height = frame.depth.rows;
-  out.utime = frame.utime;
-  out.seq = frame.seq;
-  out.paper_mode = false;
-  out.grid_step = params_.grid_step;
+  stampFrom(frame, false, params_.grid_step, out);
   if (frame.depth.empty()) {
     out.grid_step = 0;
     out.cloud->clear();
@@ -270,13 +275,7 @@ void computeOrganizedNormals(Cloud& cloud, int radius0, double discontinuity, do
 
 FilteredCloud CloudFilter::computePaper(const RgbdFrame& frame) const {
   FilteredCloud out;
-  out.camera = frame.camera;
-  out.frame_width = frame.depth.cols;
-  out.frame_height = frame.depth.rows;
-  out.utime = frame.utime;
-  out.seq = frame.seq;
-  out.paper_mode = true;
-  out.grid_step = 0;
+  stampFrom(frame, true, 0, out);
   out.cloud->height = 1;
   out.cloud->is_dense = true;
   if (frame.depth.empty()) return out;

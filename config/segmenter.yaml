@@ -14,7 +14,7 @@ plane_distance: 0.012       # metres from the plane at 1 m (times max(1, z^2))
 plane_angle: 20             # degrees between a point's normal and the plane's
 max_planes: 4
 plane_iterations: 200       # RANSAC hypotheses per plane
-plane_foot_distance: 0      # metres at 1 m (times max(1, z^2)): near-plane points that reach the plane through
+plane_foot_distance: 0      # metres at 1 m (times max(1, z)): near-plane points that reach the plane through
                             # such points go with it (an object's foot); 0 = off. 0.004 with convexity (see README)
 # fast mode: merging adjacent segments (report 5.3)
 merge: true
@@ -33,6 +33,8 @@ convex_patch: 6             # grid points
 convex_tolerance: 10        # degrees (times z / normal_reference_depth beyond it, as the normals' tolerance)
 convex_sanity: true         # LCCP's sanity check: no convex join along the crease line
 convex_min_edges: 1         # continuous grid edges of joining connections two components need
+convex_step: 0.002          # metres at 1 m (times max(1, z^2)): near-parallel patches further apart along their
+                            # normals are a step (a bag in front of a cabinet of its colour), not a join
 convex_fragment: 30         # cloud points: after joining, smaller components join their most-connected neighbour
 # paper mode
 splat_size: 0.01            # metres covered by one cloud point in the label image (the voxel leaf)

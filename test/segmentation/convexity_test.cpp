@@ -133,4 +133,11 @@ TEST(Convexity, RejectsBadPatchParameters) {
   p = rgbd::SegmenterParams();
   p.grid_concavity = -0.1;
   EXPECT_NE(p.problem().find("grid_concavity"), std::string::npos);
+  p = rgbd::SegmenterParams();
+  p.convex_step = 0;
+  EXPECT_NE(p.problem().find("convex_step"), std::string::npos);
+  p.convex_step = p.distance_threshold * 2;  // wider than the grid's own neighbour distance
+  EXPECT_NE(p.problem().find("convex_step"), std::string::npos);
+  p.convex_step = 0.002;
+  EXPECT_TRUE(p.problem().empty()) << p.problem();
 }

@@ -36,11 +36,12 @@ double bestSegmentIou(const cv::Mat& labels, const cv::Mat& bag) {
 
 class LeaningBag : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(LeaningBag, GetsASegmentOfItsOwn) {
-  rgbd::synth::SequenceSpec spec = rgbd::synth::preset(GetParam());
+// Pixel IoU of each bag with its best segment over the preset's first 8 frames at seed 1, sorted.
+std::vector<double> bagIous(const std::string& name, const rgbd::FrameSegmenterParams& params) {
+  rgbd::synth::SequenceSpec spec = rgbd::synth::preset(name);
   spec.frames = 8;
   const rgbd::synth::SequenceGenerator gen(spec, 1);  // the evaluation suite's seed
-  rgbd::FrameSegmenter segmenter(rgbd::FrameSegmenterParams::fromConfig());
+  rgbd::FrameSegmenter segmenter(params);
   std::vector<double> ious;
   for (int i = 0; i < gen.size(); ++i) {
     const rgbd::synth::SynthFrame f = gen.render(i);
@@ -48,16 +49,37 @@ TEST_P(LeaningBag, GetsASegmentOfItsOwn) {
     for (size_t k = 0; k < f.labels.size(); ++k) {
       const cv::Mat bag = f.bag_ids == static_cast<int>(k + 1);
       ious.push_back(bestSegmentIou(labels, bag));
-      EXPECT_GE(ious.back(), 0.5) << GetParam() << " frame " << i << " bag " << k + 1;
+      EXPECT_GE(ious.back(), 0.5) << name << " frame " << i << " bag " << k + 1;
     }
   }
-  ASSERT_GE(ious.size(), static_cast<size_t>(gen.size()));
+  EXPECT_GE(ious.size(), static_cast<size_t>(gen.size()));
   std::sort(ious.begin(), ious.end());
-  std::printf("%s: %zu bags, pixel IoU of the best segment: min %.2f, median %.2f\n", GetParam().c_str(), ious.size(),
-              ious.front(), ious[ious.size() / 2]);
+  if (!ious.empty())
+    std::printf("%s: %zu bags, pixel IoU of the best segment: min %.2f, median %.2f\n", name.c_str(), ious.size(),
+                ious.front(), ious[ious.size() / 2]);
+  return ious;
 }
 
+TEST_P(LeaningBag, GetsASegmentOfItsOwn) { bagIous(GetParam(), rgbd::FrameSegmenterParams::fromConfig()); }
+
 INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "seg11-chair"),
+                         rgbd::test::DashlessName());
+
+// The convexity set-up (modules/segmenter/README.md) on seg07's bag, which a step slack as wide as
+// the grid's neighbour distance (convex_step 0.015) joined to the cabinet behind it (min IoU 0.39).
+// seg12's bag against the wall is not listed: the set-up splits it in two (median IoU 0.32).
+class ConvexityBag : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ConvexityBag, GetsASegmentOfItsOwn) {
+  auto params = rgbd::FrameSegmenterParams::fromConfig();
+  params.segmenter.convexity = true;
+  params.segmenter.grid_concavity = 0.04;
+  params.segmenter.plane_foot_distance = 0.004;
+  params.segmenter.min_points = 40;
+  bagIous(GetParam(), params);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers"),
                          rgbd::test::DashlessName());
 
 }  // namespace

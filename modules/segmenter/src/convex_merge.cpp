@@ -92,6 +92,13 @@ void absorbFragments(const Cloud& cloud, const std::vector<uint8_t>& usable, int
   for (const auto& [frag, b] : best) sets.unite(frag, b.second);
 }
 
+/// The depth step that near-parallel patches may have and still join: the patch centres' noise
+/// (Kinect's grows with z^2), far below the grid's neighbour distance, which lets a bag in front of
+/// a cabinet of its colour touch it.
+float stepSlack(const SegmenterParams& params, float z) {
+  return static_cast<float>(params.convex_step) * std::max(1.0f, z * z);
+}
+
 }  // namespace
 
 bool convexConnection(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb,
@@ -148,7 +155,7 @@ void mergeConvex(const Cloud& cloud, const std::vector<uint8_t>& usable, const S
     // Depth-adaptive like the grid pass: Kinect normals get noisier with z.
     const double angle = std::min(angle0 * ((zref > 0 && z > zref) ? z / zref : 1.0), M_PI / 3);
     const bool join = convexConnection(ca, a.normal_sum.normalized(), cb, b.normal_sum.normalized(),
-                                       static_cast<float>(std::cos(angle)), tol.distanceAt(z), params.convex_sanity);
+                                       static_cast<float>(std::cos(angle)), stepSlack(params, z), params.convex_sanity);
     Votes& v = votes[pairKey(sets.find(a.rep), sets.find(b.rep))];
     (join ? v.join : v.cut) += count;
   }

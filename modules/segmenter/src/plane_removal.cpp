@@ -147,7 +147,7 @@ void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, 
   for (size_t i = 0; i < usable.size(); ++i) {
     if (!usable[i]) continue;
     const CloudPoint& p = cloud.points[i];
-    const float tol = static_cast<float>(distance) * std::max(1.0f, p.z * p.z);
+    const float tol = static_cast<float>(distance) * std::max(1.0f, p.z);  // a strip of pixels: grows with z
     near[i] = std::any_of(planes.begin(), planes.end(),
                           [&](const Plane& pl) { return std::fabs(pl.signedDistance(p.getVector3fMap())) <= tol; });
   }

@@ -38,6 +38,8 @@ std::string SegmenterParams::problem() const {
   if (convex_patch < 2 || convex_patch > 64) return "convex_patch must be in 2..64 grid points, got " + std::to_string(convex_patch);
   if (!(convex_tolerance >= 0 && convex_tolerance <= 60)) return "convex_tolerance must be in [0, 60] degrees";
   if (convex_fragment < 0) return "convex_fragment must be >= 0 (0 = off), got " + std::to_string(convex_fragment);
+  if (!(convex_step > 0 && convex_step <= distance_threshold))
+    return "convex_step must be in (0, distance_threshold] metres, got " + std::to_string(convex_step);
   if (convex_min_edges < 1) return "convex_min_edges must be >= 1, got " + std::to_string(convex_min_edges);
   if (!pos(splat_size) || splat_size > 1) return "splat_size must be in (0, 1] metres, got " + std::to_string(splat_size);
   return "";
@@ -104,6 +106,10 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
                  "fast: LCCP's sanity check (a convex connection along the crease line is cut)")->capture_default_str();
   app.add_option(name("convex-min-edges"), p.convex_min_edges,
                  "fast: continuous grid edges of joining patch connections two components need")->capture_default_str();
+  app.add_option(name("convex-step"), p.convex_step,
+                 "fast: metres at 1 m (x max(1, z^2)): near-parallel patches further apart along their normals "
+                 "are a step (an occlusion), not joined")
+      ->capture_default_str();
   app.add_option(name("convex-fragment"), p.convex_fragment,
                  "fast: cloud points; after joining, smaller components join their most-connected neighbour (0 = off)")
       ->capture_default_str();

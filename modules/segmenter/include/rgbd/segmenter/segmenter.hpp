@@ -39,9 +39,11 @@ struct SegmenterParams {
   double plane_angle = 20.0;           ///< degrees between a point's normal and the plane's for an inlier
   int max_planes = 4;
   int plane_iterations = 200;          ///< RANSAC hypotheses per plane
-  /// metres from a removed plane at 1 m (x max(1, z^2)): an object's foot, the points this close to the
+  /// metres from a removed plane at 1 m (x max(1, z)): an object's foot, the points this close to the
   /// plane that reach it through such points, goes with the plane. The smoothed normals there blend
-  /// the object's side with the plane, so the angle test kept them (0 = off).
+  /// the object's side with the plane, so the angle test kept them (0 = off). The strip is a few
+  /// pixels wide, so it grows with z, not with the noise's z^2: at 3.5 m z^2 would take a bag's
+  /// whole body off the wall it leans on.
   double plane_foot_distance = 0.0;
   // fast mode: merging adjacent components
   bool merge = true;
@@ -57,6 +59,9 @@ struct SegmenterParams {
   double convex_tolerance = 10.0;      ///< degrees: a concave connection of patches with closer normals is kept
   bool convex_sanity = true;           ///< LCCP's sanity check: no convex join along the crease line
   int convex_min_edges = 1;            ///< continuous grid edges of joining connections two components need
+  /// metres at 1 m (x max(1, z^2)): two near-parallel patches whose centres are further apart along
+  /// their normals than this are a step (one object in front of another), not a smooth join
+  double convex_step = 0.002;
   int convex_fragment = 30;            ///< cloud points: after joining, smaller components join their most-connected neighbour (0 = off)
   // paper mode
   double splat_size = 0.01;            ///< metres: footprint of one cloud point in the label image (the voxel leaf)

@@ -231,6 +231,24 @@ TEST(WhitenedHog, PastedObjectIsFoundAtSeveralSizes) {
   }
 }
 
+// The model scores only the segments it was calibrated on: none under its min_segment_points.
+TEST(WhitenedHog, SegmentsUnderTheModelsPointCountAreNotScored) {
+  w::Model m = tinyModel(rgbd::detector_test::texturedImage({96, 128}, 11));
+  m.min_segment_points = 100;
+  const w::Scorer scorer(m);
+  rgbd::Segmentation seg;
+  seg.frame_width = 640;
+  seg.frame_height = 480;
+  seg.segments = {segmentAt(1, cv::Rect(40, 40, 96, 128)), segmentAt(2, cv::Rect(300, 60, 96, 128))};
+  seg.segments[0].num_points = 99;
+  seg.segments[1].num_points = 100;
+  const auto scores = scorer.score(rgbd::detector_test::smoothBackground({640, 480}), seg);
+  ASSERT_EQ(scores.size(), 1u);
+  EXPECT_EQ(scores[0].segment_id, 2);
+  m.min_segment_points = 0;
+  EXPECT_EQ(w::Scorer(m).score(rgbd::detector_test::smoothBackground({640, 480}), seg).size(), 2u);
+}
+
 TEST(WhitenedHog, ThresholdGivesNoDetectionOnAnEmptyScene) {
   const cv::Mat proto = rgbd::detector_test::texturedImage({96, 128}, 11);
   rgbd::DetectorParams p;
@@ -264,6 +282,7 @@ TEST(WhitenedHog, ModelFileRoundTrip) {
   w::Model m = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3));
   for (auto& c : m.combiners) c.margin_weight = 0.75;
   m.blur_sigma = 1.2;
+  m.min_segment_points = 100;
   rgbd::test::TempDir dir;
   const std::string path = dir.str() + "/m.json";
   m.save(path);
@@ -287,6 +306,11 @@ TEST(WhitenedHog, ModelFileRoundTrip) {
   old_format.erase("blur_sigma");
   std::ofstream(dir.str() + "/old2.json") << old_format.dump();
   EXPECT_EQ(w::Model::load(dir.str() + "/old2.json").blur_sigma, 0.0);
+  // And from before min_segment_points: every segment is scored.
+  EXPECT_EQ(back.min_segment_points, m.min_segment_points);
+  old_format.erase("min_segment_points");
+  std::ofstream(dir.str() + "/old3.json") << old_format.dump();
+  EXPECT_EQ(w::Model::load(dir.str() + "/old3.json").min_segment_points, 0);
   // Same scores from the reloaded model.
   const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 8);
   EXPECT_EQ(w::Scorer(m).hogTerm(img, {40, 40, 80, 90}).hog, w::Scorer(back).hogTerm(img, {40, 40, 80, 90}).hog);
@@ -411,6 +435,9 @@ TEST(WhitenedHog, BadModelFilesAreRefusedNamingTheFile) {
   j = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3)).toJson();
   j["blur_sigma"] = -1.0;
   expectRefused("blur.json", j.dump(), "blur_sigma");
+  j = tinyModel(rgbd::detector_test::texturedImage({64, 64}, 3)).toJson();
+  j["min_segment_points"] = -5;
+  expectRefused("points.json", j.dump(), "min_segment_points");
   // And through the detector, as the node and rgbd-eval construct it.
   rgbd::DetectorParams p;
   p.methods = {rgbd::DetectionMethod::kWhitenedHog};

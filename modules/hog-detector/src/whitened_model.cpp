@@ -149,6 +149,7 @@ nlohmann::json Model::toJson() const {
   j["box_scales"] = box_scales;
   j["lambda"] = lambda;
   j["blur_sigma"] = blur_sigma;
+  j["min_segment_points"] = min_segment_points;
   j["background"]["mean"] = vec(background_mean);
   j["background"]["cov0"] = std::vector<double>(background_cov0.data(), background_cov0.data() + background_cov0.size());
   for (const Template& t : templates)
@@ -223,6 +224,8 @@ void windowAndBackgroundFromJson(const nlohmann::json& j, const std::string& fil
   m.lambda = key(j, "lambda", file).get<double>();
   m.blur_sigma = j.value("blur_sigma", 0.0);  // absent in models before the blur
   if (!(m.blur_sigma >= 0 && m.blur_sigma <= 8)) bad(file, "blur_sigma must be in [0, 8] pixels");
+  m.min_segment_points = j.value("min_segment_points", 0);  // absent in models before it
+  if (m.min_segment_points < 0) bad(file, "min_segment_points must be >= 0");
   if (m.window_cells < 3 || m.window_cells > 16) bad(file, "window_cells must be in 3..16");
   if (m.margin_cells < 0 || m.margin_cells > 8) bad(file, "margin_cells must be in 0..8");
   if (m.box_scales.empty()) bad(file, "box_scales is empty");

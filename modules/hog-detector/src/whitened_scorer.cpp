@@ -157,6 +157,7 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
     const Segment& seg = segmentation.segments[i];
     const cv::Rect box = seg.bbox & frame;
     if (box.empty() || std::min(box.width, box.height) < min_side_) continue;
+    if (seg.num_points < model_.min_segment_points) continue;
     SegmentScore s;
     if (terms_ & kHogTerm) {
       s = hogTerm(color, box);

@@ -176,6 +176,10 @@ void addThresholdOptions(CLI::App& app, Config& c) {
       ->capture_default_str();
   app.add_option("--whitened-min-side", o.min_segment_side, "As hog-detector's: thinner segment boxes are not scored")
       ->capture_default_str();
+  app.add_option("--min-segment-points", o.min_segment_points,
+                 "Segments of fewer cloud points are not negatives and not scored (stored in the model)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 }
 
 void addCombinerOptions(CLI::App& app, Config& c) {

@@ -47,6 +47,7 @@ Trainer::Trainer(TrainerOptions options)
   model_.margin_cells = options_.margin_cells;
   model_.box_scales = options_.box_scales;
   model_.blur_sigma = options_.blur_sigma;
+  model_.min_segment_points = options_.min_segment_points;
   photo_colour_.assign(w::kColourBins, 0.0);
 }
 
@@ -93,7 +94,9 @@ void Trainer::addNegatives(const cv::Mat& color, const Segmentation& seg, const 
   const cv::Rect image(0, 0, color.cols, color.rows);
   for (const Segment& s : seg.segments) {
     const cv::Rect box = s.bbox & image;
-    if (std::min(box.width, box.height) < options_.min_segment_side || !isNegative(box, labels)) continue;
+    if (std::min(box.width, box.height) < options_.min_segment_side || s.num_points < options_.min_segment_points ||
+        !isNegative(box, labels))
+      continue;
     const auto grid = w::canonicalGrid(extractor_, color, box, options_.window_cells, mc, model_.blur_sigma);
     if (!grid.empty()) negative_windows_.push_back(w::windowVector(grid, mc, mc, model_.blocksPerSide()));
   }

@@ -142,6 +142,10 @@ struct Model {
   /// the HOG of every canonical window and of the background frames. The Kinect's colour noise
   /// is per pixel: on a dark bag in a dark room it makes most of the gradient energy.
   double blur_sigma = 0;
+  /// Segments of fewer cloud points are not scored (0 = all, as in models before it). The model is
+  /// calibrated on the segments it scores, so the bound travels with it: the segmenter may keep a
+  /// mug's handle for its own sake without the detector meeting fragments it never learned.
+  int min_segment_points = 0;
   Eigen::VectorXd background_mean;      ///< 36: mean HOG block of the background frames
   Eigen::MatrixXd background_cov0;      ///< 36 x 36: Gamma(0, 0) (kept for inspection)
   std::vector<Template> templates;
@@ -196,7 +200,8 @@ class Scorer {
   const Model& model() const { return model_; }
   const Combiner& combiner() const { return combiner_; }
   int terms() const { return terms_; }
-  /// Every segment with a usable box (min side >= min_segment_side_px pixels after clipping).
+  /// Every segment with a usable box (min side >= min_segment_side_px pixels after clipping) and at
+  /// least the model's min_segment_points.
   std::vector<SegmentScore> score(const cv::Mat& color, const Segmentation& segmentation) const;
   /// The best z of the templates for one box (the HOG term alone).
   SegmentScore hogTerm(const cv::Mat& color, const cv::Rect& box) const;

@@ -40,6 +40,9 @@ struct TrainerOptions {
   int real_clusters = 4;                      ///< templates from the real positives (k-means; 0 = none)
   int min_label_side = 16;                    ///< thinner labelled boxes (pixels) are not positives
   int min_segment_side = 12;                  ///< as hog-detector's --whitened-min-side
+  /// Segments of fewer cloud points are neither negatives nor scored (stored in the model). 100: the
+  /// segmenter's min_points before it kept small parts (40) for mOSD; the detector was tuned on it.
+  int min_segment_points = 100;
   double margin_weight = -1;                  ///< < 0: searched 0..2 with the direction
   /// The direction search's range of the shape and colour weights per unit of z (12 steps each).
   double direction_shape_max = 3.0, direction_colour_max = 6.0;

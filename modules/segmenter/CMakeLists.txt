@@ -31,6 +31,6 @@ target_link_libraries(rgbd-segment-eval PRIVATE rgbd_pipeline rgbd_pcd_io rgbd_s
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(segment-bench bench/segment_bench.cpp)
-  target_link_libraries(segment-bench PRIVATE rgbd_pipeline rgbd_pcd_io rgbd_segment_comparators benchmark::benchmark)
+  target_link_libraries(segment-bench PRIVATE rgbd_pipeline rgbd_pcd_io rgbd_segment_comparators rgbd_synth benchmark::benchmark)
   target_compile_definitions(segment-bench PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()

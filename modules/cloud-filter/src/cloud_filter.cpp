@@ -30,13 +30,20 @@ uint32_t packRgb(const cv::Vec3b& rgb) { return (uint32_t(rgb[0]) << 16) | (uint
 bool finitePoint(const CloudPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 constexpr int kMaxAdaptiveSmooth = 10;
+
+// std::lround for 0 <= x < 2^23, inline: a libm call per grid point was 1 ms of a far frame.
+// x - i is exact in float there, so the half-way test is lround's own.
+int roundHalfUp(float x) {
+  const int i = static_cast<int>(x);
+  return i + (x - static_cast<float>(i) >= 0.5f);
+}
 constexpr int kMaxAdaptiveNormal = 20;
 
 // The window radius at depth z: `radius` up to `reference` metres, then growing
 // linearly with z (reference <= 0: fixed), at most `cap`.
 int adaptiveRadius(int radius, float z, float reference, int cap) {
   if (!(reference > 0) || z <= reference) return radius;
-  return std::min(cap, std::max(radius, static_cast<int>(std::lround(radius * z / reference))));
+  return std::min(cap, std::max(radius, roundHalfUp(radius * z / reference)));
 }
 
 }  // namespace
@@ -164,18 +171,21 @@ std::vector<float> smoothDepth(const std::vector<float>& z, int gw, int gh, int 
       const int s = std::max(1, k / k0);
       const int ks = (k / s) * s;
       const float tol = disc * z0;
+      // The window's samples inside the grid, in the same order as before (the sum is bit-identical).
+      int dr0 = -ks, dr1 = ks, dc0 = -ks, dc1 = ks;
+      while (r + dr0 < 0) dr0 += s;
+      while (r + dr1 >= gh) dr1 -= s;
+      while (c + dc0 < 0) dc0 += s;
+      while (c + dc1 >= gw) dc1 -= s;
       float sum = 0;
       int n = 0;
-      for (int dr = -ks; dr <= ks; dr += s) {
-        if (r + dr < 0 || r + dr >= gh) continue;
-        const float* zr = &z[(r + dr) * gw];
-        for (int dc = -ks; dc <= ks; dc += s) {
-          if (c + dc < 0 || c + dc >= gw) continue;
-          const float zn = zr[c + dc];
-          if (std::fabs(zn - z0) <= tol) {  // false for NaN
-            sum += zn;
-            ++n;
-          }
+      for (int dr = dr0; dr <= dr1; dr += s) {
+        const float* zr = &z[(r + dr) * gw + c];
+        for (int dc = dc0; dc <= dc1; dc += s) {
+          const float zn = zr[dc];
+          const bool same_surface = std::fabs(zn - z0) <= tol;  // false for NaN
+          sum += same_surface ? zn : 0.0f;  // branch-free: far floors make the test a coin toss
+          n += same_surface;
         }
       }
       zs[r * gw + c] = sum / n;

@@ -1,6 +1,8 @@
 // Per-frame cost of the segmentation pipeline on the real mOSD frames (640x480
 // Kinect): fast filter, fast segmenter, both, the paper path, and PCL's
-// comparators. Single-threaded. Run: build/bin/segment-bench [--benchmark_filter=Fast]
+// comparators; and the fast filter on rgbd-bench's own source, the generated
+// seg09-floor (depth to 8 m: the depth-adaptive windows at their widest).
+// Single-threaded. Run: build/bin/segment-bench [--benchmark_filter=Fast]
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -10,6 +12,7 @@
 #include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/pcl_comparators.hpp"
+#include "rgbd/synth/generator.hpp"
 
 namespace {
 
@@ -41,6 +44,21 @@ void BM_FastFilter(benchmark::State& state) {
   rgbd::CloudFilter filter(params(false).filter);
   size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(filter.compute(frames()[i++ % frames().size()]));
+}
+
+// rgbd-bench's default source: 8 frames of seg09-floor at seed 1.
+void BM_FastFilterGeneratedFloor(benchmark::State& state) {
+  static const std::vector<rgbd::RgbdFrame> floor = [] {
+    rgbd::synth::SequenceSpec spec = rgbd::synth::preset("seg09-floor");
+    spec.frames = 8;
+    const rgbd::synth::SequenceGenerator gen(spec, 1);
+    std::vector<rgbd::RgbdFrame> out;
+    for (int i = 0; i < gen.size(); ++i) out.push_back(gen.render(i).frame);
+    return out;
+  }();
+  rgbd::CloudFilter filter(params(false).filter);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(filter.compute(floor[i++ % floor.size()]));
 }
 
 void BM_FastSegment(benchmark::State& state) {
@@ -84,6 +102,7 @@ void BM_PclLccp(benchmark::State& state) {
 
 // 16 iterations = every frame once; repetitions give the median.
 BENCHMARK(BM_FastFilter)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_FastFilterGeneratedFloor)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
 BENCHMARK(BM_FastSegment)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
 BENCHMARK(BM_FastTotal)->Unit(benchmark::kMillisecond)->Iterations(64)->Repetitions(5)->ReportAggregatesOnly();
 BENCHMARK(BM_PaperTotal)->Unit(benchmark::kMillisecond)->Iterations(16)->Repetitions(1);

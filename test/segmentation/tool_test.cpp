@@ -1,10 +1,13 @@
-// rgbd-segment's inputs end to end: a sequence folder and an LCM log of
+// rgbd-segment's inputs end to end: a sequence folder, a folder of PCDs and an LCM log of
 // rgbd::frame_t give one 16-bit label PNG (and overlay) per frame, named after the frame.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <lcm/lcm-cpp.hpp>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include "rgbd/frame_t.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
@@ -48,6 +51,33 @@ TEST(RgbdSegment, SequenceFolderGivesOnePngPerFrameNamedByTimestamp) {
     expectBoxesIn(dir.str() + "/out/" + name + ".png", scene);
     EXPECT_TRUE(std::filesystem::exists(dir.str() + "/out/" + name + "_overlay.png"));
   }
+}
+
+// A folder of PCDs that is not a sequence folder (mOSD's layout): one PNG per PCD, named after it.
+TEST(RgbdSegment, FolderOfPcdFilesGivesOnePngPerFile) {
+  rgbd::test::TempDir dir;
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  const auto& cam = scene.frame.camera;
+  pcl::PointCloud<pcl::PointXYZRGB> cloud(cam.width, cam.height);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      pcl::PointXYZRGB& p = cloud.at(u, v);
+      const uint16_t mm = scene.frame.depth.at<uint16_t>(v, u);
+      const Eigen::Vector3f xyz = mm ? cam.backProject(u, v, mm * 0.001f)
+                                     : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      p.x = xyz.x(), p.y = xyz.y(), p.z = xyz.z();
+      const cv::Vec3b c = scene.frame.color.at<cv::Vec3b>(v, u);
+      p.r = c[0], p.g = c[1], p.b = c[2];
+    }
+  cloud.is_dense = false;
+  std::filesystem::create_directories(dir.str() + "/clouds");
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(pcl::io::savePCDFileBinary(dir.str() + "/clouds/" + name + ".pcd", cloud), 0);
+  const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --no-overlay --out " + dir.str() + "/out " +
+                                      dir.str() + "/clouds 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expectBoxesIn(dir.str() + "/out/a.png", scene);
+  expectBoxesIn(dir.str() + "/out/b.png", scene);
 }
 
 TEST(RgbdSegment, LcmLogOfFramesGivesOnePngPerFrame) {

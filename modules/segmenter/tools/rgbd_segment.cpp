@@ -1,6 +1,7 @@
 // rgbd-segment: runs cloud-filter + segmenter offline and writes one 16-bit
 // label PNG per frame (0 = none) on the frame's pixel grid, plus an overlay.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -59,6 +60,16 @@ void runLog(rgbd::FrameSegmenter& seg, const std::string& path, const std::strin
   if (rejected) std::cerr << path << ": " << rejected << " frames rejected\n";
 }
 
+/// A folder of PCD files that is not a sequence folder (no camera.yaml), e.g. mOSD's: its PCDs, sorted.
+std::vector<fs::path> pcdFolder(const fs::path& dir) {
+  std::vector<fs::path> pcds;
+  if (!fs::is_directory(dir) || fs::exists(dir / "camera.yaml")) return pcds;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".pcd") pcds.push_back(e.path());
+  std::sort(pcds.begin(), pcds.end());
+  return pcds;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,7 +88,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder (created)")->required();
   app.add_option("--channel", channel, "channel of rgbd::frame_t in an LCM log")->capture_default_str();
   app.add_flag("--no-overlay", no_overlay, "do not write the overlay images");
-  app.add_option("inputs", inputs, "PCD files (organized), TUM-layout sequence folders, or LCM logs of rgbd::frame_t")
+  app.add_option("inputs", inputs,
+                 "PCD files (organized) or folders of them (e.g. ../shared/data/mosd), TUM-layout sequence folders, "
+                 "or LCM logs of rgbd::frame_t")
       ->required();
   if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
   try {
@@ -89,7 +102,10 @@ int main(int argc, char** argv) {
     out.overlay = !no_overlay;
     for (const std::string& in : inputs) {
       if (!fs::exists(in)) throw std::runtime_error(in + ": no such file or folder");
-      if (fs::is_directory(in)) {
+      if (const std::vector<fs::path> pcds = pcdFolder(in); !pcds.empty()) {
+        for (const fs::path& pcd : pcds)
+          segmentAndWrite(seg, rgbd::loadPcdFrame(pcd.string(), rgbd::kKinectPcd), pcd.stem().string(), out);
+      } else if (fs::is_directory(in)) {
         const rgbd::SequenceFolder sequence = rgbd::SequenceFolder::open(in);
         for (size_t i = 0; i < sequence.size(); ++i) segmentAndWrite(seg, sequence.load(i), sequence.frameName(i), out);
       } else if (fs::path(in).extension() == ".pcd") {

@@ -158,8 +158,7 @@ int main(int argc, char** argv) {
   app.add_option("--segmenter-config", segmenter_config, "segmenter YAML for fast/paper")->check(CLI::ExistingFile);
   app.add_option("--csv", csv, "also write per-frame rows to this CSV file");
   app.add_option("--overlays", overlays,
-                 "write DIR/<frame>.png: ground truth and every method's labels side by side")
-      ->check(CLI::ExistingDirectory);
+                 "write DIR/<frame>.png: ground truth and every method's labels side by side (DIR is created)");
   app.add_flag("--quiet", quiet, "print the totals only");
   if (const int code = rgbd::parseCommandLine(app, argc, argv); code >= 0) return code;
   if (pred_dirs.empty() && methods.empty()) {
@@ -168,6 +167,7 @@ int main(int argc, char** argv) {
   }
   try {
     const std::vector<std::string> files = pcdFiles(gt_inputs);
+    if (!overlays.empty()) fs::create_directories(overlays);
     std::vector<Method> all = makeMethods(methods, pred_dirs, filter_config, segmenter_config);
     std::ofstream csv_out;
     if (!csv.empty()) {

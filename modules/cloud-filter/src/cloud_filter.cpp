@@ -30,14 +30,15 @@ uint32_t packRgb(const cv::Vec3b& rgb) { return (uint32_t(rgb[0]) << 16) | (uint
 bool finitePoint(const CloudPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 constexpr int kMaxAdaptiveSmooth = 10;
+constexpr int kMaxAdaptiveNormal = 20;
 
-// std::lround for 0 <= x < 2^23, inline: a libm call per grid point was 1 ms of a far frame.
-// x - i is exact in float there, so the half-way test is lround's own.
+// std::lround for 0 <= x < 2^23, inline: a libm call per grid point and pass cost, with the
+// smoothing's branches, 1.3 of a far frame's 6.2 ms. x - i is exact in float there, so the
+// half-way test is lround's own.
 int roundHalfUp(float x) {
   const int i = static_cast<int>(x);
   return i + (x - static_cast<float>(i) >= 0.5f);
 }
-constexpr int kMaxAdaptiveNormal = 20;
 
 // The window radius at depth z: `radius` up to `reference` metres, then growing
 // linearly with z (reference <= 0: fixed), at most `cap`.

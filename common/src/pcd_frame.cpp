@@ -99,6 +99,14 @@ CameraModel estimateIntrinsics(const cv::Mat& xyz) {
   return cam;
 }
 
+std::vector<std::string> pcdFilesIn(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_regular_file() && entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 RgbdFrame loadPcdFrame(const std::string& path, const PcdReadOptions& options, cv::Mat* labels) {
   // First pass: the file. PCL's reader never returns on a folder (it spins at 100% CPU).
   if (!std::filesystem::exists(path)) throw pcdError(path, "does not exist");

@@ -3,6 +3,7 @@
 // tool (capture's pcd: source, rgbd-segment, rgbd-segment-eval, the benches).
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "rgbd/camera_model.hpp"
 #include "rgbd/frame_codec.hpp"
@@ -29,6 +30,9 @@ inline constexpr PcdReadOptions kKinectPcd{nullptr, true};
 /// it was. Throws std::runtime_error naming the file and the reason (missing, a folder, not a
 /// PCD, not organized, too few points to fit the intrinsics).
 RgbdFrame loadPcdFrame(const std::string& path, const PcdReadOptions& options = {}, cv::Mat* labels = nullptr);
+
+/// The .pcd files directly in folder `dir`, sorted by path (mOSD's layout); empty when there are none.
+std::vector<std::string> pcdFilesIn(const std::string& dir);
 
 /// Least-squares pinhole fit u = fx*x/z + cx, v = fy*y/z + cy over the valid points of an
 /// organized cloud given as per-pixel x, y, z (CV_32FC3, metres, NaN = none). Throws

@@ -219,11 +219,8 @@ std::vector<FileListSource::Item> pcdItems(const std::vector<std::string>& paths
       items.push_back({path, "", 0});
       continue;
     }
-    std::vector<std::string> files;
-    for (const auto& entry : fs::directory_iterator(path))
-      if (entry.is_regular_file() && entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+    const std::vector<std::string> files = pcdFilesIn(path);
     if (files.empty()) throw SourceError("pcd:" + path + ": the folder has no .pcd file");
-    std::sort(files.begin(), files.end());
     for (const std::string& f : files) items.push_back({f, "", 0});
   }
   return items;

@@ -22,8 +22,7 @@ const std::vector<rgbd::RgbdFrame>& frames() {
     const char* env = std::getenv("RGBD_SHARED_DATA");
     const std::filesystem::path dir = std::filesystem::path(env ? env : RGBD_SHARED_DATA_DIR) / "mosd";
     if (!std::filesystem::is_directory(dir)) return out;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().extension() == ".pcd") out.push_back(rgbd::loadPcdFrame(e.path().string(), rgbd::kKinectPcd));
+    for (const std::string& pcd : rgbd::pcdFilesIn(dir.string())) out.push_back(rgbd::loadPcdFrame(pcd, rgbd::kKinectPcd));
     return out;
   }();
   return f;

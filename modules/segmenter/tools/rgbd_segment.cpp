@@ -61,13 +61,9 @@ void runLog(rgbd::FrameSegmenter& seg, const std::string& path, const std::strin
 }
 
 /// A folder of PCD files that is not a sequence folder (no camera.yaml), e.g. mOSD's: its PCDs, sorted.
-std::vector<fs::path> pcdFolder(const fs::path& dir) {
-  std::vector<fs::path> pcds;
-  if (!fs::is_directory(dir) || fs::exists(dir / "camera.yaml")) return pcds;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".pcd") pcds.push_back(e.path());
-  std::sort(pcds.begin(), pcds.end());
-  return pcds;
+std::vector<std::string> pcdFolder(const fs::path& dir) {
+  if (!fs::is_directory(dir) || fs::exists(dir / "camera.yaml")) return {};
+  return rgbd::pcdFilesIn(dir.string());
 }
 
 }  // namespace
@@ -102,9 +98,9 @@ int main(int argc, char** argv) {
     out.overlay = !no_overlay;
     for (const std::string& in : inputs) {
       if (!fs::exists(in)) throw std::runtime_error(in + ": no such file or folder");
-      if (const std::vector<fs::path> pcds = pcdFolder(in); !pcds.empty()) {
-        for (const fs::path& pcd : pcds)
-          segmentAndWrite(seg, rgbd::loadPcdFrame(pcd.string(), rgbd::kKinectPcd), pcd.stem().string(), out);
+      if (const std::vector<std::string> pcds = pcdFolder(in); !pcds.empty()) {
+        for (const std::string& pcd : pcds)
+          segmentAndWrite(seg, rgbd::loadPcdFrame(pcd, rgbd::kKinectPcd), fs::path(pcd).stem().string(), out);
       } else if (fs::is_directory(in)) {
         const rgbd::SequenceFolder sequence = rgbd::SequenceFolder::open(in);
         for (size_t i = 0; i < sequence.size(); ++i) segmentAndWrite(seg, sequence.load(i), sequence.frameName(i), out);

@@ -34,10 +34,7 @@ std::vector<std::string> pcdFiles(const std::vector<std::string>& inputs) {
   std::vector<std::string> files;
   for (const auto& in : inputs) {
     if (fs::is_directory(in)) {
-      std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(in))
-        if (e.path().extension() == ".pcd") found.push_back(e.path().string());
-      std::sort(found.begin(), found.end());
+      const std::vector<std::string> found = rgbd::pcdFilesIn(in);
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(in)) {
       files.push_back(in);

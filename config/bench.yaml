@@ -7,7 +7,7 @@ log_dir: out/bench
 restart_delay_s: 0.5
 modules:
   - name: hog-detector
-    # The node's defaults (config/hog-detector.yaml: whitened-hog + multi-scale).
+    # The node's defaults (config/hog-detector.yaml: whitened-hog alone).
     # Paper mode's segments come seconds after their frame: keep 256 frames (~8.5 s
     # at 30 Hz) waiting for them, or none can be joined.
     command: [hog-detector, --join-frames, "256"]

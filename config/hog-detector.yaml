@@ -1,9 +1,10 @@
 # hog-detector: the report's defaults (ARL-TN-0474 sections 3.3-3.4). Flags override.
 # prototype: one or more with --prototype PATH; without, the bag the build
 # renders from the generated scenes (build/share/rgbd/prototype_backpack.png).
-# whitened-hog (issue #8, not in the report) decides; the report's multi-scale runs beside it
-# (all five take ~45 ms per frame, over the 15 ms budget: add them with --methods for comparison).
-methods: [whitened-hog, multi-scale]   # the first decides the best detection
+# whitened-hog (issue #8, not in the report) decides, alone: a report method beside it costs
+# 3 ms a frame (multi-scale) to 45 ms (all five) that nobody downstream reads. Add them with
+# --methods whitened-hog,multi-scale,... to see them; rgbd-eval runs all five for Table 1.
+methods: [whitened-hog]   # the first decides the best detection
 # model: build/share/rgbd/whitened_hog_model.json (the default: trained by the build; --model FILE)
 whitened-terms: hog,shape,colour   # each subset has its own learned weights and threshold in the model
 whitened-threshold: -1             # < 0: the model's learned threshold

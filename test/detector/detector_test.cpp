@@ -338,9 +338,10 @@ TEST(Prototypes, BadPrototypesGiveClearErrors) {
   unsetenv("RGBD_DEFAULT_PROTOTYPE");
 }
 
-TEST(Prototypes, NodeRefusesToStartWithoutAPrototype) {
+TEST(Prototypes, NodeWithAReportMethodRefusesToStartWithoutAPrototype) {
+  // The node's default (whitened-hog alone) needs no prototype; a report method does.
   const auto r = rgbd::test::runShell("RGBD_DEFAULT_PROTOTYPE=/nonexistent.png " + rgbd::test::binDir() +
-                                      "/hog-detector --lcm-url memq:// 2>&1");
+                                      "/hog-detector --methods whitened-hog,multi-scale --lcm-url memq:// 2>&1");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--prototype"), std::string::npos) << r.output;
   const auto bad = rgbd::test::runShell(rgbd::test::binDir() +

@@ -162,7 +162,7 @@ BENCHMARK(BM_Detector_TargetScaling)->Arg(20)->Unit(benchmark::kMillisecond);
 void BM_Detector_AllFour(benchmark::State& state) { runDetector(state, rgbd::allMethods(), static_cast<int>(state.range(0))); }
 BENCHMARK(BM_Detector_AllFour)->Arg(20)->Unit(benchmark::kMillisecond);
 
-// whitened-hog with every term (HOG, shape, colour) over a frame's segments: each box resized
+// The node's default: whitened-hog with every term (HOG, shape, colour) over a frame's segments: each box resized
 // to the canonical window at 2 box scales, 6 templates; the default model of the build.
 void BM_Detector_WhitenedHog(benchmark::State& state) {
   runDetector(state, {rgbd::DetectionMethod::kWhitenedHog}, static_cast<int>(state.range(0)));
@@ -170,7 +170,7 @@ void BM_Detector_WhitenedHog(benchmark::State& state) {
 BENCHMARK(BM_Detector_WhitenedHog)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond)->Repetitions(5)
     ->DisplayAggregatesOnly(true);
 
-// The node's default (config/hog-detector.yaml): whitened-hog deciding, multi-scale beside it.
+// whitened-hog deciding, multi-scale beside it (the node's default until session 13).
 void BM_Detector_WhitenedHogAndMultiScale(benchmark::State& state) {
   runDetector(state, {rgbd::DetectionMethod::kWhitenedHog, rgbd::DetectionMethod::kMultiScale},
               static_cast<int>(state.range(0)));

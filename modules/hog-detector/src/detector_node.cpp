@@ -31,7 +31,8 @@ std::unique_ptr<HogDetector> makeDetector(const DetectorOptions& options) {
   auto detector = std::make_unique<HogDetector>(params);
   const bool report_method = std::any_of(params.methods.begin(), params.methods.end(),
                                          [](DetectionMethod m) { return m != DetectionMethod::kWhitenedHog; });
-  if (report_method) detector->setPrototypes(options.loadPrototypes());
+  // A prototype given but unused is still loaded: a wrong path is an error, not ignored.
+  if (report_method || !options.prototypes.empty()) detector->setPrototypes(options.loadPrototypes());
   if (detector->scorer())
     spdlog::info("hog-detector: whitened-hog model {} ({} templates, terms {}, threshold {:.3f})",
                  params.whitened_model.empty() ? defaultModelPath() : params.whitened_model,

@@ -26,12 +26,12 @@ struct DetectorNodeOptions {
   int join_segments = 2;  ///< segment lists kept waiting for their frame, 1..256
 };
 
-/// The node's methods unless configured: whitened-hog decides, one report method is shown beside
-/// it (all five cost ~45 ms a frame; rgbd-eval keeps DetectorOptions' five for Table 1).
+/// The node's methods unless configured: whitened-hog alone (a report method beside it costs
+/// 3-45 ms a frame that nothing downstream reads; rgbd-eval keeps DetectorOptions' five for Table 1).
 /// config/hog-detector.yaml says the same (config_defaults_test checks it).
 inline DetectorOptions nodeDetectorOptions() {
   DetectorOptions options;
-  options.methods = {"whitened-hog", "multi-scale"};
+  options.methods = {"whitened-hog"};
   return options;
 }
 

@@ -53,6 +53,27 @@ TEST(RgbdSegment, SequenceFolderGivesOnePngPerFrameNamedByTimestamp) {
   }
 }
 
+// Two sequences with the same timestamps (the generated presets) in one --out: each in a folder of
+// its own name, none overwritten.
+TEST(RgbdSegment, SeveralInputsWriteIntoAFolderEach) {
+  rgbd::test::TempDir dir;
+  const auto scene = rgbd::synthetic::makeTwoBoxScene();
+  for (const char* seq : {"/a/seq", "/b/seq", "/c"}) {
+    rgbd::SequenceWriter writer(dir.str() + seq, scene.frame.camera);
+    writer.write(scene.frame, 100.5);
+  }
+  const auto r = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --no-overlay --out " + dir.str() + "/out " +
+                                      dir.str() + "/a/seq " + dir.str() + "/b/seq/ " + dir.str() + "/c 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"seq", "seq-2", "c"}) expectBoxesIn(dir.str() + "/out/" + name + "/100.500000.png", scene);
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out/100.500000.png"));
+  const auto missing = rgbd::test::runShell(rgbd::test::binDir() + "/rgbd-segment --out " + dir.str() + "/out2 " +
+                                            dir.str() + "/c " + dir.str() + "/nothing 2>&1");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find(dir.str() + "/nothing: no such file or folder"), std::string::npos) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out2/c")) << "nothing written before the inputs were checked";
+}
+
 // A folder of PCDs that is not a sequence folder (mOSD's layout): one PNG per PCD, named after it.
 TEST(RgbdSegment, FolderOfPcdFilesGivesOnePngPerFile) {
   rgbd::test::TempDir dir;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <set>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -60,6 +61,21 @@ void runLog(rgbd::FrameSegmenter& seg, const std::string& path, const std::strin
   if (rejected) std::cerr << path << ": " << rejected << " frames rejected\n";
 }
 
+/// With several inputs each writes into DIR/<its name>/ (a second input of the same name gets
+/// <name>-2, ...): two sequences of the same timestamps would otherwise overwrite each other.
+std::string outputDirFor(const std::string& out_dir, const std::string& input, size_t inputs,
+                         std::set<std::string>& used) {
+  if (inputs < 2) return out_dir;
+  fs::path p(input);
+  if (!p.has_filename()) p = p.parent_path();  // "seq/" names "seq"
+  const std::string stem = fs::is_directory(p) ? p.filename().string() : p.stem().string();
+  std::string name = stem;
+  for (int k = 2; !used.insert(name).second; ++k) name = stem + "-" + std::to_string(k);
+  const std::string dir = (fs::path(out_dir) / name).string();
+  fs::create_directories(dir);
+  return dir;
+}
+
 /// A folder of PCD files that is not a sequence folder (no camera.yaml), e.g. mOSD's: its PCDs, sorted.
 std::vector<std::string> pcdFolder(const fs::path& dir) {
   if (!fs::is_directory(dir) || fs::exists(dir / "camera.yaml")) return {};
@@ -71,7 +87,7 @@ std::vector<std::string> pcdFolder(const fs::path& dir) {
 int main(int argc, char** argv) {
   CLI::App app(
       "rgbd-segment: filter + segment RGB-D frames offline; writes DIR/<frame>.png (16-bit labels, 0 = none) "
-      "and DIR/<frame>_overlay.png");
+      "and DIR/<frame>_overlay.png (with several inputs, DIR/<input name>/<frame>.png)");
   std::string mode = "fast", config, filter_config, out_dir, channel = "RGBD_FRAME";
   std::vector<std::string> inputs;
   bool no_overlay = false;
@@ -96,8 +112,11 @@ int main(int argc, char** argv) {
     Output out;
     out.dir = out_dir;
     out.overlay = !no_overlay;
-    for (const std::string& in : inputs) {
+    for (const std::string& in : inputs)
       if (!fs::exists(in)) throw std::runtime_error(in + ": no such file or folder");
+    std::set<std::string> used;
+    for (const std::string& in : inputs) {
+      out.dir = outputDirFor(out_dir, in, inputs.size(), used);
       if (const std::vector<std::string> pcds = pcdFolder(in); !pcds.empty()) {
         for (const std::string& pcd : pcds)
           segmentAndWrite(seg, rgbd::loadPcdFrame(pcd, rgbd::kKinectPcd), fs::path(pcd).stem().string(), out);

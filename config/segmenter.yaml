@@ -16,6 +16,7 @@ max_planes: 4
 plane_iterations: 200       # RANSAC hypotheses per plane
 plane_foot_distance: 0      # metres at 1 m (times max(1, z)): near-plane points that reach the plane through
                             # such points go with it (an object's foot); 0 = off. 0.004 with convexity (see README)
+plane_foot_width: 2         # grid points: the foot strip reaches this far from the plane at most
 # fast mode: merging adjacent segments (report 5.3)
 merge: true
 merge_min_edges: 6          # grid edges of continuous shared boundary needed

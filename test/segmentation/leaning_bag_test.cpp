@@ -67,7 +67,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "s
 
 // The convexity set-up (modules/segmenter/README.md) on seg07's bag, which a step slack as wide as
 // the grid's neighbour distance (convex_step 0.015) joined to the cabinet behind it (min IoU 0.39).
-// seg12's bag against the wall is not listed: the set-up splits it in two (median IoU 0.32).
+// seg12's bag against the wall is not listed: its pixel IoU is 0.45-0.68 (median 0.54; 0.32 before
+// plane_foot_width bounded the foot pass, see PlaneFoot below).
 class ConvexityBag : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ConvexityBag, GetsASegmentOfItsOwn) {
@@ -81,5 +82,38 @@ TEST_P(ConvexityBag, GetsASegmentOfItsOwn) {
 
 INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers"),
                          rgbd::test::DashlessName());
+
+// The foot pass (plane_foot_distance, used by the convexity set-up) takes a strip of grid points
+// along a removed plane. seg12's bag leans on the wall at a shallow angle, so its back stays within
+// the tolerance far from the wall's edge: before session 13 (tolerance x z^2 until session 12, no
+// bound on the strip's width) the pass took most of the bag with the wall (pixel IoU of its best
+// segment 0.16-0.70, median 0.32, against 0.43-0.72 without the pass). plane_foot_width bounds it.
+TEST(PlaneFoot, TakesOnlyAStripOfTheBagLeaningOnTheWall) {
+  rgbd::synth::SequenceSpec spec = rgbd::synth::preset("seg12-wall-slack");
+  spec.frames = 8;
+  const rgbd::synth::SequenceGenerator gen(spec, 1);
+  auto without = rgbd::FrameSegmenterParams::fromConfig();
+  without.segmenter.convexity = true;
+  without.segmenter.grid_concavity = 0.04;
+  without.segmenter.min_points = 40;
+  auto with = without;
+  with.segmenter.plane_foot_distance = 0.004;
+  ASSERT_EQ(with.segmenter.plane_foot_width, 2) << "the default";
+  rgbd::FrameSegmenter plain(without), footed(with);
+  std::vector<double> ious;
+  for (int i = 0; i < gen.size(); ++i) {
+    const rgbd::synth::SynthFrame f = gen.render(i);
+    const cv::Mat bag = f.bag_ids > 0;
+    const double i0 = bestSegmentIou(rgbd::fullResolutionLabels(plain.compute(f.frame), f.frame.depth), bag);
+    const double i1 = bestSegmentIou(rgbd::fullResolutionLabels(footed.compute(f.frame), f.frame.depth), bag);
+    EXPECT_GE(i1, i0 - 0.1) << "frame " << i << ": the foot pass took the bag's body (pixel IoU " << i0 << " -> "
+                             << i1 << ")";
+    ious.push_back(i1);
+  }
+  std::sort(ious.begin(), ious.end());
+  EXPECT_GE(ious[ious.size() / 2], 0.45);
+  std::printf("seg12-wall-slack with the foot pass: pixel IoU min %.2f, median %.2f\n", ious.front(),
+              ious[ious.size() / 2]);
+}
 
 }  // namespace

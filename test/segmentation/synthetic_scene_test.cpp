@@ -188,4 +188,10 @@ TEST(SyntheticScene, RejectsAPlaneFootFartherThanThePlane) {
   EXPECT_NE(p.problem().find("plane_foot_distance"), std::string::npos);
   p.plane_foot_distance = 0.004;
   EXPECT_EQ(p.problem(), "");
+  for (int width : {0, 101}) {
+    p.plane_foot_width = width;
+    EXPECT_NE(p.problem().find("plane_foot_width"), std::string::npos) << width;
+  }
+  p.plane_foot_width = 1;
+  EXPECT_EQ(p.problem(), "");
 }

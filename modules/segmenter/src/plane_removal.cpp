@@ -1,7 +1,6 @@
 // Fast mode, pass 1: large planes (floor, walls, table tops) removed by RANSAC.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <deque>
 #include <random>
 
 #include "segmenter_internal.hpp"
@@ -137,9 +136,9 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
   return planes;
 }
 
-void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, double distance,
+void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, double distance, int width,
                      std::vector<uint8_t>& usable) {
-  if (!(distance > 0) || planes.empty()) return;
+  if (!(distance > 0) || width < 1 || planes.empty()) return;
   const Cloud& cloud = *fc.cloud;
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   // First pass: the usable points near a removed plane.
@@ -152,25 +151,30 @@ void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, 
                           [&](const Plane& pl) { return std::fabs(pl.signedDistance(p.getVector3fMap())) <= tol; });
   }
   // Second pass: seeds, the near points with an unusable 4-neighbour (the plane, or no depth).
-  std::deque<int> queue;
+  std::vector<int> frontier;
   auto seed = [&](int i, int j) { return near[i] && !usable[j]; };
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;
       if ((u > 0 && seed(i, i - 1)) || (u + 1 < w && seed(i, i + 1)) || (v > 0 && seed(i, i - w)) ||
           (v + 1 < h && seed(i, i + w))) {
-        near[i] = 2;  // queued
-        queue.push_back(i);
+        near[i] = 2;  // reached
+        frontier.push_back(i);
       }
     }
-  // Third pass: grow through near points; all that is reached goes with the plane.
-  while (!queue.empty()) {
-    const int i = queue.front();
-    queue.pop_front();
-    usable[i] = 0;
-    const int u = i % w, v = i / w;
-    for (const int j : {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1, v + 1 < h ? i + w : -1})
-      if (j >= 0 && near[j] == 1) near[j] = 2, queue.push_back(j);
+  // Third pass: grow through near points, one grid step a round for `width` rounds (the seeds are
+  // the first); all that is reached goes with the plane. Without the bound, a bag leaning on a wall
+  // at a shallow angle stays within the tolerance far from its foot and would go with the wall.
+  std::vector<int> next;
+  for (int round = 0; round < width && !frontier.empty(); ++round) {
+    next.clear();
+    for (const int i : frontier) {
+      usable[i] = 0;
+      const int u = i % w, v = i / w;
+      for (const int j : {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1, v + 1 < h ? i + w : -1})
+        if (j >= 0 && near[j] == 1) near[j] = 2, next.push_back(j);
+    }
+    frontier.swap(next);
   }
 }
 

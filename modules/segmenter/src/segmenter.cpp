@@ -29,6 +29,8 @@ std::string SegmenterParams::problem() const {
   if (plane_iterations < 1 || plane_iterations > 100000) return "plane_iterations must be in 1..100000";
   if (!(plane_foot_distance >= 0 && plane_foot_distance <= plane_distance))
     return "plane_foot_distance must be in [0, plane_distance] metres (0 = off), got " + std::to_string(plane_foot_distance);
+  if (plane_foot_width < 1 || plane_foot_width > 100)
+    return "plane_foot_width must be in 1..100 grid points, got " + std::to_string(plane_foot_width);
   if (merge_min_edges < 1) return "merge_min_edges must be >= 1, got " + std::to_string(merge_min_edges);
   if (!(merge_min_continuity >= 0 && merge_min_continuity <= 1)) return "merge_min_continuity must be in [0, 1]";
   if (!(merge_max_concave >= 0 && merge_max_concave <= 1)) return "merge_max_concave must be in [0, 1]";
@@ -74,6 +76,9 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("plane-foot-distance"), p.plane_foot_distance,
                  "fast: metres at 1 m; points this close to a removed plane that reach it through such points go "
                  "with the plane (an object's foot, whose normals blend into the plane; 0 = off)")
+      ->capture_default_str();
+  app.add_option(name("plane-foot-width"), p.plane_foot_width,
+                 "fast: grid points; the foot strip reaches this far from the plane at most")
       ->capture_default_str();
   app.add_option(name("max-planes"), p.max_planes, "fast: planes removed at most")->capture_default_str();
   app.add_option(name("plane-iterations"), p.plane_iterations, "fast: RANSAC hypotheses per plane")
@@ -148,7 +153,7 @@ Segmentation Segmenter::computeOrganized(const FilteredCloud& fc) {
   std::vector<uint8_t> usable(cloud.size(), 0);  // 1 = valid point not on a removed plane
   for (size_t i = 0; i < cloud.size(); ++i) usable[i] = detail::finitePoint(cloud.points[i]) ? 1 : 0;
   planes_ = detail::removePlanes(fc, params_, usable);
-  detail::removePlaneFeet(fc, planes_, params_.plane_foot_distance, usable);
+  detail::removePlaneFeet(fc, planes_, params_.plane_foot_distance, params_.plane_foot_width, usable);
   const std::vector<cv::Vec3f> lab = detail::labOf(cloud);
   const detail::GridTolerances tol(params_);
   DisjointSets sets(cloud.size());

@@ -77,9 +77,10 @@ class GridTolerances {
 Segmentation emptySegmentation(const FilteredCloud& fc, bool paper_mode, int label_step, int rows, int cols);
 /// Marks large planes' inliers unusable (RANSAC on a sparse sample, least-squares refit); returns them, largest first.
 std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& params, std::vector<uint8_t>& usable);
-/// Marks unusable the usable points within `distance` x max(1, z^2) metres of a removed plane that
-/// touch an unusable grid point through such points (an object's foot on the plane); 0 = nothing.
-void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, double distance,
+/// Marks unusable the usable points within `distance` x max(1, z) metres of a removed plane that
+/// touch an unusable grid point through at most `width` such points (an object's foot on the
+/// plane, a strip of grid points); distance 0 = nothing.
+void removePlaneFeet(const FilteredCloud& fc, const std::vector<Plane>& planes, double distance, int width,
                      std::vector<uint8_t>& usable);
 /// Union-find over 4-neighbours passing the report's three criteria.
 void connectGrid(const Cloud& cloud, const std::vector<uint8_t>& usable, const std::vector<cv::Vec3f>& lab,

@@ -45,6 +45,9 @@ struct SegmenterParams {
   /// pixels wide, so it grows with z, not with the noise's z^2: at 3.5 m z^2 would take a bag's
   /// whole body off the wall it leans on.
   double plane_foot_distance = 0.0;
+  /// grid points: the foot strip's reach from the plane (1 = only the points touching it). A bag
+  /// leaning on a wall at a shallow angle stays within the tolerance far up its back.
+  int plane_foot_width = 2;
   // fast mode: merging adjacent components
   bool merge = true;
   int merge_min_edges = 6;             ///< grid edges of continuous boundary needed to merge two components

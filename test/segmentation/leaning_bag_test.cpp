@@ -14,6 +14,7 @@
 #include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/segmenter/segmenter.hpp"
 #include "rgbd/synth/generator.hpp"
+#include "convexity_setup.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -71,14 +72,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "s
 // plane_foot_width bounded the foot pass, see PlaneFoot below).
 class ConvexityBag : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(ConvexityBag, GetsASegmentOfItsOwn) {
-  auto params = rgbd::FrameSegmenterParams::fromConfig();
-  params.segmenter.convexity = true;
-  params.segmenter.grid_concavity = 0.04;
-  params.segmenter.plane_foot_distance = 0.004;
-  params.segmenter.min_points = 40;
-  bagIous(GetParam(), params);
-}
+TEST_P(ConvexityBag, GetsASegmentOfItsOwn) { bagIous(GetParam(), rgbd::test::convexitySetUp()); }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers"),
                          rgbd::test::DashlessName());
@@ -92,12 +86,9 @@ TEST(PlaneFoot, TakesOnlyAStripOfTheBagLeaningOnTheWall) {
   rgbd::synth::SequenceSpec spec = rgbd::synth::preset("seg12-wall-slack");
   spec.frames = 8;
   const rgbd::synth::SequenceGenerator gen(spec, 1);
-  auto without = rgbd::FrameSegmenterParams::fromConfig();
-  without.segmenter.convexity = true;
-  without.segmenter.grid_concavity = 0.04;
-  without.segmenter.min_points = 40;
-  auto with = without;
-  with.segmenter.plane_foot_distance = 0.004;
+  const auto with = rgbd::test::convexitySetUp();
+  auto without = with;
+  without.segmenter.plane_foot_distance = 0;
   ASSERT_EQ(with.segmenter.plane_foot_width, 2) << "the default";
   rgbd::FrameSegmenter plain(without), footed(with);
   std::vector<double> ious;

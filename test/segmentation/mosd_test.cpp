@@ -8,6 +8,7 @@
 #include "rgbd/pipeline/frame_segmenter.hpp"
 #include "rgbd/pcd_frame.hpp"
 #include "rgbd/segmenter/segmentation_eval.hpp"
+#include "convexity_setup.hpp"
 #include "test_support.hpp"
 
 /// Fast mode's score over the frames of the folder of `first` (mosd: 16 frames, 99 parts; mosd-learn: 21, 54).
@@ -36,16 +37,6 @@ rgbd::SegmentationScore scoreDevFrames(const rgbd::FrameSegmenterParams& params,
   return scoreFrames(params, first, 16, 99);
 }
 
-/// The set-up the segmenter README gives for segmentation alone.
-rgbd::FrameSegmenterParams convexitySetUp() {
-  auto params = rgbd::FrameSegmenterParams::fromConfig();
-  params.segmenter.convexity = true;
-  params.segmenter.grid_concavity = 0.04;
-  params.segmenter.plane_foot_distance = 0.004;
-  params.segmenter.min_points = 40;
-  return params;
-}
-
 TEST(Mosd, FastModeReachesTheStatedOverlap) {
   RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
   const rgbd::SegmentationScore total = scoreDevFrames(rgbd::FrameSegmenterParams::fromConfig(), first);
@@ -56,7 +47,7 @@ TEST(Mosd, FastModeReachesTheStatedOverlap) {
 
 TEST(Mosd, ConvexitySetUpReachesTheStatedOverlap) {
   RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
-  const rgbd::SegmentationScore total = scoreDevFrames(convexitySetUp(), first);
+  const rgbd::SegmentationScore total = scoreDevFrames(rgbd::test::convexitySetUp(), first);
   EXPECT_GE(total.weightedOverlap(), 0.95);  // measured 0.956 (PCL LCCP 0.955)
   EXPECT_GE(total.recall(), 0.96);           // measured 0.970 (PCL LCCP 0.990)
   EXPECT_LE(total.over_segmented, 7);        // measured 6
@@ -64,7 +55,7 @@ TEST(Mosd, ConvexitySetUpReachesTheStatedOverlap) {
 
 TEST(Mosd, ConvexitySetUpOnTheLearnFrames) {
   RGBD_REQUIRE_SHARED_DATA(first, "mosd-learn/learn1.pcd");
-  const rgbd::SegmentationScore total = scoreFrames(convexitySetUp(), first, 21, 54);
+  const rgbd::SegmentationScore total = scoreFrames(rgbd::test::convexitySetUp(), first, 21, 54);
   EXPECT_GE(total.weightedOverlap(), 0.975);  // measured 0.981 (PCL LCCP 0.975)
   EXPECT_GE(total.recall(), 0.98);            // measured 1.000 (PCL LCCP 1.000)
 }

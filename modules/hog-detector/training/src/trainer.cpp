@@ -94,7 +94,7 @@ void Trainer::addNegatives(const cv::Mat& color, const Segmentation& seg, const 
   const cv::Rect image(0, 0, color.cols, color.rows);
   for (const Segment& s : seg.segments) {
     const cv::Rect box = s.bbox & image;
-    if (std::min(box.width, box.height) < options_.min_segment_side || s.num_points < options_.min_segment_points ||
+    if (std::min(box.width, box.height) < options_.min_segment_side || s.num_points < model_.min_segment_points ||
         !isNegative(box, labels))
       continue;
     const auto grid = w::canonicalGrid(extractor_, color, box, options_.window_cells, mc, model_.blur_sigma);

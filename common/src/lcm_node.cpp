@@ -1,5 +1,6 @@
 #include "rgbd/lcm_node.hpp"
 
+#include <malloc.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -22,6 +23,16 @@ void installSignalHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
+}
+
+// A node allocates and frees a few megabytes a frame (decoded images, clouds, messages).
+// glibc's defaults hand large blocks back to the kernel on free (munmap, heap trim), so every
+// frame touched fresh pages again: 450 page faults a frame in hog-detector, and on a
+// virtual machine a JPEG decode cost 6-7 ms instead of 1.3. Kept, the memory is reused;
+// a node's footprint stays at its high-water mark, which a 30 Hz process reaches in a frame.
+void keepFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // blocks up to 32 MiB come from the heap (glibc's maximum)
+  mallopt(M_TRIM_THRESHOLD, 256 << 20); // and the heap keeps up to 256 MiB free at its top
 }
 
 std::string hostName() {
@@ -57,6 +68,7 @@ LcmNode::LcmNode(NodeOptions options)
     : options_(std::move(options)), url_(resolveLcmUrl(options_.lcm_url)), host_(hostName()),
       state_(status_t::STATE_WAITING) {
   installSignalHandlers();
+  keepFreedMemory();
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) throw std::runtime_error("cannot open LCM URL '" + url_ + "'");
   period_start_ = nowMicros();

@@ -1,6 +1,10 @@
 // The node skeleton over LCM's in-process memq:// provider: good messages reach
 // the handler, malformed ones are counted as rejected, gaps as dropped.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <thread>
+#include <vector>
 
 #include "rgbd/lcm_node.hpp"
 #include "test_messages.hpp"
@@ -77,4 +81,35 @@ TEST(LcmNode, FileProviderRunEndsAtTheEndOfTheLog) {
   for (int i = 0; i < 1000 && node.ok(); ++i) node.spinOnce(10);
   EXPECT_FALSE(node.ok());
   EXPECT_EQ(seen, 3);
+}
+
+// A node's frames allocate and free megabytes; with glibc's defaults each frame's
+// buffers came back as fresh pages (page faults: 6-7 ms for a JPEG decode on a VM).
+// In a worker thread, as the nodes' LatestWorker does, after the first frame the same
+// pattern must be served from memory the process kept.
+TEST(LcmNode, KeepsFreedMemoryForTheNextFrame) {
+  NodeOptions opts;
+  opts.module = "test-node";
+  opts.lcm_url = "memq://";
+  LcmNode node(opts);
+  long faults_after_first = -1;
+  std::thread worker([&] {
+    auto minorFaults = [] {
+      rusage usage{};
+      getrusage(RUSAGE_THREAD, &usage);
+      return usage.ru_minflt;
+    };
+    long start = 0;
+    for (int frame = 0; frame < 20; ++frame) {
+      if (frame == 1) start = minorFaults();
+      std::vector<std::vector<uint8_t>> buffers;
+      for (int b = 0; b < 3; ++b) buffers.emplace_back(3 << 20, static_cast<uint8_t>(frame));  // touched
+      volatile uint8_t sink = buffers[frame % 3][frame * 4096];
+      (void)sink;
+    }
+    faults_after_first = minorFaults() - start;
+  });
+  worker.join();
+  // 9 MiB a frame is 2304 pages; a handful of faults (stack, bookkeeping) is not a frame's worth.
+  EXPECT_LT(faults_after_first, 200) << "frames 2-20 faulted fresh pages";
 }

@@ -61,6 +61,8 @@ struct NodeCounters {
 class LcmNode {
  public:
   /// Opens the LCM URL; throws std::runtime_error naming the URL when it cannot.
+  /// Also sets the process's malloc to keep freed memory for reuse (mallopt), so that
+  /// the buffers of each frame do not cost fresh page faults at 30 Hz.
   explicit LcmNode(NodeOptions options);
   ~LcmNode();
   LcmNode(const LcmNode&) = delete;

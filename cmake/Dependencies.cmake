@@ -8,6 +8,7 @@ find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # depth in frame messages
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect highgui ml)
 find_package(yaml-cpp REQUIRED)

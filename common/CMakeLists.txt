@@ -13,7 +13,7 @@ add_library(rgbd_core
   src/config.cpp)
 target_include_directories(rgbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_core PUBLIC rgbd_lcmtypes Eigen3::Eigen ${OpenCV_LIBS} CLI11::CLI11
-                      PRIVATE yaml-cpp ZLIB::ZLIB)
+                      PRIVATE yaml-cpp ZLIB::ZLIB PkgConfig::ZSTD)
 target_include_directories(rgbd_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(rgbd_core PRIVATE RGBD_SOURCE_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
   RGBD_BUILD_DIR="${CMAKE_BINARY_DIR}" RGBD_INSTALLED_CONFIG_DIR="${RGBD_INSTALL_CONFIG_DIR}")

@@ -3,8 +3,9 @@ source: "openni2:"          # first OpenNI2 device; e.g. openni2:Dummy, oni:rec.
 channel: RGBD_FRAME
 color-encoding: jpeg         # raw | jpeg
 jpeg-quality: 90
-depth-encoding: zlib         # raw | zlib
+depth-encoding: zstd         # raw | zlib | zstd (2-3x faster than zlib both ways, and smaller)
 zlib-level: 1                # 1 is fast and already halves Kinect depth
+zstd-level: 1
 max-rate: 0                  # Hz, 0 = every frame
 decimate: 1
 speed: 1.0                   # file sources: recorded pace

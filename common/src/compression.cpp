@@ -1,6 +1,8 @@
 #include "rgbd/compression.hpp"
 
 #include <zlib.h>
+#include <zstd.h>
+#include <zstd_errors.h>
 
 #include <algorithm>
 #include <string>
@@ -40,6 +42,33 @@ void zlibDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t e
     throw CodecError("zlib data expands to " + std::to_string(produced) + " bytes, expected " +
                      std::to_string(expected_size));
   throw CodecError(std::string("zlib data is corrupt: ") + (zs.msg ? zs.msg : "code " + std::to_string(rc)));
+}
+
+std::vector<uint8_t> zstdCompress(const uint8_t* data, size_t size, int level) {
+  if (level < 1 || level > 19) throw CodecError("zstd level must be 1..19, got " + std::to_string(level));
+  std::vector<uint8_t> out(ZSTD_compressBound(size));
+  const size_t n = ZSTD_compress(out.data(), out.size(), data, size, level);
+  if (ZSTD_isError(n)) throw CodecError(std::string("zstd compress failed: ") + ZSTD_getErrorName(n));
+  out.resize(n);
+  return out;
+}
+
+void zstdDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t expected_size) {
+  // The frame header's content size, when present, is checked first: a frame that says it
+  // is larger never writes past `out` (ZSTD_decompress would stop, but name a vaguer error).
+  const unsigned long long declared = ZSTD_getFrameContentSize(data, size);
+  if (declared == ZSTD_CONTENTSIZE_ERROR) throw CodecError("zstd data is not a Zstandard frame");
+  if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != expected_size)
+    throw CodecError("zstd data expands to " + std::to_string(declared) + " bytes, expected " +
+                     std::to_string(expected_size));
+  const size_t n = ZSTD_decompress(out, expected_size, data, size);
+  if (ZSTD_isError(n)) {
+    if (ZSTD_getErrorCode(n) == ZSTD_error_dstSize_tooSmall)
+      throw CodecError("zstd data expands to more than the expected " + std::to_string(expected_size) + " bytes");
+    throw CodecError(std::string("zstd data is corrupt: ") + ZSTD_getErrorName(n));
+  }
+  if (n != expected_size)
+    throw CodecError("zstd data expands to " + std::to_string(n) + " bytes, expected " + std::to_string(expected_size));
 }
 
 namespace {

@@ -49,6 +49,9 @@ frame_t encodeFrame(const RgbdFrame& frame, const FrameEncoding& encoding) {
   if (encoding.depth == DepthEncoding::kZlib) {
     msg.depth_data = zlibCompress(depth.data, depth_bytes, encoding.zlib_level);
     msg.depth_encoding = frame_t::DEPTH_U16_MM_ZLIB;
+  } else if (encoding.depth == DepthEncoding::kZstd) {
+    msg.depth_data = zstdCompress(depth.data, depth_bytes, encoding.zstd_level);
+    msg.depth_encoding = frame_t::DEPTH_U16_MM_ZSTD;
   } else {
     msg.depth_data.assign(depth.data, depth.data + depth_bytes);
     msg.depth_encoding = frame_t::DEPTH_U16_MM;
@@ -92,6 +95,8 @@ RgbdFrame decodeFrame(const frame_t& msg) {
   const size_t depth_bytes = pixels * 2;
   if (msg.depth_encoding == frame_t::DEPTH_U16_MM_ZLIB) {
     zlibDecompressInto(msg.depth_data.data(), msg.depth_data.size(), frame.depth.data, depth_bytes);
+  } else if (msg.depth_encoding == frame_t::DEPTH_U16_MM_ZSTD) {
+    zstdDecompressInto(msg.depth_data.data(), msg.depth_data.size(), frame.depth.data, depth_bytes);
   } else if (msg.depth_encoding == frame_t::DEPTH_U16_MM) {
     if (msg.depth_data.size() != depth_bytes)
       throw CodecError("raw depth has " + std::to_string(msg.depth_data.size()) + " bytes, expected " +

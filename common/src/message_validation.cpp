@@ -151,6 +151,9 @@ std::string validate(const frame_t& m) {
     case frame_t::DEPTH_U16_MM_ZLIB:
       if (m.depth_size < 2) return "zlib depth is empty";
       break;
+    case frame_t::DEPTH_U16_MM_ZSTD:
+      if (m.depth_size < 9) return "zstd depth is shorter than a Zstandard frame";  // 4 magic + 2 header + 3 block
+      break;
     default:
       return "unknown depth encoding " + std::to_string(m.depth_encoding);
   }

@@ -99,7 +99,7 @@ TEST(ImportExport, RawRoundTripIsExact) {
     for (size_t i = 0; i < truth.size(); ++i) {
       EXPECT_EQ(contents.frames[i].seq, static_cast<int64_t>(i));
       EXPECT_EQ(contents.frames[i].color_encoding, +frame_t::COLOR_RGB8);
-      EXPECT_EQ(contents.frames[i].depth_encoding, +frame_t::DEPTH_U16_MM_ZLIB);
+      EXPECT_EQ(contents.frames[i].depth_encoding, +frame_t::DEPTH_U16_MM_ZSTD);
       if (c.name == "tiff") {
         EXPECT_EQ(contents.event_times[i], truth[i].utime) << "event time = capture time";
       }
@@ -175,7 +175,7 @@ TEST(Node, DummyDeviceIntoAFileLog) {
     EXPECT_EQ(m.width, 320);
     EXPECT_EQ(m.source, "openni2:Dummy");
     EXPECT_EQ(m.color_encoding, +frame_t::COLOR_JPEG);
-    EXPECT_EQ(m.depth_encoding, +frame_t::DEPTH_U16_MM_ZLIB);
+    EXPECT_EQ(m.depth_encoding, +frame_t::DEPTH_U16_MM_ZSTD);
     EXPECT_DOUBLE_EQ(m.camera.fx, 262.5);
     if (i > 0) {
       EXPECT_GT(m.utime, c.frames[i - 1].utime);

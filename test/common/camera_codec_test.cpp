@@ -79,6 +79,32 @@ TEST(Compression, ZlibRoundTripAndErrors) {
   EXPECT_THROW(zlibDecompress(packed.data(), packed.size() / 2, data.size()), CodecError);
 }
 
+TEST(Compression, ZstdRoundTripAndErrors) {
+  std::vector<uint8_t> data(10000);
+  for (size_t i = 0; i < data.size(); ++i) data[i] = static_cast<uint8_t>(i / 37);
+  const auto packed = zstdCompress(data.data(), data.size(), 1);
+  EXPECT_LT(packed.size(), data.size() / 10);
+  std::vector<uint8_t> out(data.size());
+  zstdDecompressInto(packed.data(), packed.size(), out.data(), out.size());
+  EXPECT_EQ(out, data);
+  EXPECT_THROW(zstdDecompressInto(packed.data(), packed.size(), out.data(), data.size() - 1), CodecError);
+  std::vector<uint8_t> longer(data.size() + 1);
+  EXPECT_THROW(zstdDecompressInto(packed.data(), packed.size(), longer.data(), longer.size()), CodecError);
+  std::vector<uint8_t> corrupt = packed;
+  corrupt[0] ^= 0xFF;  // the magic number
+  EXPECT_THROW(zstdDecompressInto(corrupt.data(), corrupt.size(), out.data(), out.size()), CodecError);
+  corrupt = packed;
+  corrupt[corrupt.size() / 2] ^= 0xFF;
+  corrupt[corrupt.size() / 2 + 1] ^= 0x55;
+  try {  // a flipped payload byte either fails to decode or decodes to other bytes; never silently equal
+    zstdDecompressInto(corrupt.data(), corrupt.size(), out.data(), out.size());
+    EXPECT_NE(out, data);
+  } catch (const CodecError&) {
+  }
+  EXPECT_THROW(zstdDecompressInto(packed.data(), packed.size() / 2, out.data(), out.size()), CodecError);
+  EXPECT_THROW(zstdCompress(data.data(), data.size(), 0), CodecError);
+}
+
 // RFC 4648's test vectors, and the rejection of what is not base64.
 TEST(Compression, Base64KnownVectorsAndRoundTrip) {
   auto bytes = [](const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); };
@@ -114,6 +140,10 @@ TEST(FrameCodec, RawRoundTripIsExact) {
 
 TEST(FrameCodec, CompressedDepthIsExactAndJpegIsClose) {
   const RgbdFrame f = gradientFrame();
+  const frame_t zstd = encodeFrame(f, {});  // the default: JPEG 90 + zstd 1
+  EXPECT_EQ(zstd.depth_encoding, +frame_t::DEPTH_U16_MM_ZSTD);
+  EXPECT_LT(zstd.depth_size, 640 * 480 * 2);
+  EXPECT_EQ(cv::norm(f.depth, decodeFrame(zstd).depth, cv::NORM_INF), 0.0);  // zstd is lossless
   const frame_t msg = encodeFrame(f, {ColorEncoding::kJpeg, 95, DepthEncoding::kZlib, 1});
   EXPECT_EQ(msg.color_encoding, +frame_t::COLOR_JPEG);
   EXPECT_EQ(msg.depth_encoding, +frame_t::DEPTH_U16_MM_ZLIB);

@@ -66,6 +66,11 @@ Mutators<frame_t> frameMutators() {
             m.depth_encoding = frame_t::DEPTH_U16_MM_ZLIB;
             m.depth_data.resize(1);
             m.depth_size = 1;
+          },
+          [](frame_t& m) {  // zstd depth that is no Zstandard frame
+            m.depth_encoding = frame_t::DEPTH_U16_MM_ZSTD;
+            m.depth_data.assign(16, 0xAB);
+            m.depth_size = 16;
           }};
 }
 
@@ -188,7 +193,7 @@ int main(int argc, char** argv) {
   app.add_option("--height", height)->check(CLI::Range(1, kMaxImageSide))->capture_default_str();
   app.add_option("--color", color, "raw or jpeg")->check(CLI::IsMember({"raw", "jpeg"}))->capture_default_str();
   app.add_option("--jpeg-quality", jpeg_quality)->check(CLI::Range(1, 100))->capture_default_str();
-  app.add_option("--depth", depth, "raw or zlib")->check(CLI::IsMember({"raw", "zlib"}))->capture_default_str();
+  app.add_option("--depth", depth, "raw, zlib or zstd")->check(CLI::IsMember({"raw", "zlib", "zstd"}))->capture_default_str();
   app.add_option("--zlib-level", zlib_level)->check(CLI::Range(0, 9))->capture_default_str();
   std::string color_image, depth_image;
   double depth_scale = 5000.0;
@@ -270,7 +275,7 @@ int main(int argc, char** argv) {
 
   FrameEncoding enc;
   enc.color = color == "jpeg" ? ColorEncoding::kJpeg : ColorEncoding::kRaw;
-  enc.depth = depth == "zlib" ? DepthEncoding::kZlib : DepthEncoding::kRaw;
+  enc.depth = depth == "zlib" ? DepthEncoding::kZlib : depth == "zstd" ? DepthEncoding::kZstd : DepthEncoding::kRaw;
   enc.jpeg_quality = jpeg_quality;
   enc.zlib_level = zlib_level;
   RgbdFrame base = test::makeRgbdFrame(width, height);

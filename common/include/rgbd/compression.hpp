@@ -1,5 +1,5 @@
 #pragma once
-// zlib (RFC 1950) compression of byte buffers, for depth and label images, and base64
+// zlib (RFC 1950) and Zstandard (RFC 8878) compression of byte buffers, for depth and label images, and base64
 // (RFC 4648) text of bytes, for binary data inside JSON files.
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +22,13 @@ std::vector<uint8_t> zlibDecompress(const uint8_t* data, size_t size, size_t exp
 
 /// The same into `out` (`expected_size` bytes, e.g. an image's pixels): no extra copy.
 void zlibDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t expected_size);
+
+/// Compresses `size` bytes as one Zstandard frame at `level` 1 (fastest) to 19 (smallest).
+std::vector<uint8_t> zstdCompress(const uint8_t* data, size_t size, int level);
+
+/// Decompresses one Zstandard frame that must expand to exactly `expected_size` bytes into
+/// `out`; throws CodecError naming the problem otherwise (corrupt, short or long).
+void zstdDecompressInto(const uint8_t* data, size_t size, uint8_t* out, size_t expected_size);
 
 /// The standard alphabet with '=' padding, no line breaks.
 std::string base64Encode(const std::vector<uint8_t>& bytes);

@@ -23,13 +23,14 @@ struct RgbdFrame {
 };
 
 enum class ColorEncoding { kRaw, kJpeg };
-enum class DepthEncoding { kRaw, kZlib };
+enum class DepthEncoding { kRaw, kZlib, kZstd };
 
 struct FrameEncoding {
   ColorEncoding color = ColorEncoding::kJpeg;
   int jpeg_quality = 90;  ///< 1..100
-  DepthEncoding depth = DepthEncoding::kZlib;
+  DepthEncoding depth = DepthEncoding::kZstd;  ///< zstd 1: 2-3x faster than zlib 1 both ways, and smaller
   int zlib_level = 1;     ///< 0..9; 1 is fast and already halves Kinect depth
+  int zstd_level = 1;     ///< 1..19
 };
 
 /// Encodes a frame; throws CodecError when the images do not fit the contract above.

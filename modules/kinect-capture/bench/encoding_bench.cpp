@@ -69,7 +69,26 @@ void BM_ZlibDecode(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rgbd::decodeFrame(msg));
   state.counters["depth_bytes"] = msg.depth_size;
 }
-// The node's default (JPEG 90 + zlib 1) as one message, and the raw baseline.
+rgbd::FrameEncoding zstdOnly(int level) {
+  rgbd::FrameEncoding e;
+  e.color = rgbd::ColorEncoding::kRaw;
+  e.depth = rgbd::DepthEncoding::kZstd;
+  e.zstd_level = level;
+  return e;
+}
+void BM_ZstdEncode(benchmark::State& state) {
+  const auto enc = zstdOnly(static_cast<int>(state.range(0)));
+  rgbd::frame_t msg;
+  for (auto _ : state) benchmark::DoNotOptimize(msg = rgbd::encodeFrame(tumFrame(), enc));
+  state.counters["depth_bytes"] = msg.depth_size;
+}
+void BM_ZstdDecode(benchmark::State& state) {
+  const rgbd::frame_t msg = rgbd::encodeFrame(tumFrame(), zstdOnly(static_cast<int>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(rgbd::decodeFrame(msg));
+  state.counters["depth_bytes"] = msg.depth_size;
+}
+
+// The node's default (JPEG 90 + zstd 1) as one message, and the raw baseline.
 void BM_DefaultFrame(benchmark::State& state) {
   rgbd::FrameEncoding e;
   if (state.range(0) == 0) {
@@ -91,5 +110,7 @@ BENCHMARK(BM_JpegEncode)->Arg(0)->Arg(50)->Arg(75)->Arg(90)->Arg(95)->Unit(bench
 BENCHMARK(BM_JpegDecode)->Arg(0)->Arg(50)->Arg(75)->Arg(90)->Arg(95)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ZlibEncode)->Arg(-1)->Arg(1)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ZlibDecode)->Arg(-1)->Arg(1)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ZstdEncode)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ZstdDecode)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DefaultFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -48,15 +48,17 @@ void finishSourceOptions(const CLI::App&, SourceOptions& o) {
 
 void addEncodingOptions(CLI::App& app, FrameEncoding& e) {
   static const std::map<std::string, ColorEncoding> kColor = {{"raw", ColorEncoding::kRaw}, {"jpeg", ColorEncoding::kJpeg}};
-  static const std::map<std::string, DepthEncoding> kDepth = {{"raw", DepthEncoding::kRaw}, {"zlib", DepthEncoding::kZlib}};
+  static const std::map<std::string, DepthEncoding> kDepth = {{"raw", DepthEncoding::kRaw}, {"zlib", DepthEncoding::kZlib},
+                                                                {"zstd", DepthEncoding::kZstd}};
   app.add_option("--color-encoding", e.color, "Colour in the message: raw (RGB8) or jpeg")
       ->transform(CLI::CheckedTransformer(kColor, CLI::ignore_case))
       ->default_str("jpeg");
   app.add_option("--jpeg-quality", e.jpeg_quality, "JPEG quality 1..100")->capture_default_str()->check(CLI::Range(1, 100));
-  app.add_option("--depth-encoding", e.depth, "Depth in the message: raw (uint16 mm) or zlib")
+  app.add_option("--depth-encoding", e.depth, "Depth in the message: raw (uint16 mm), zlib or zstd (2-3x faster)")
       ->transform(CLI::CheckedTransformer(kDepth, CLI::ignore_case))
-      ->default_str("zlib");
+      ->default_str("zstd");
   app.add_option("--zlib-level", e.zlib_level, "zlib level 0..9")->capture_default_str()->check(CLI::Range(0, 9));
+  app.add_option("--zstd-level", e.zstd_level, "zstd level 1..19")->capture_default_str()->check(CLI::Range(1, 19));
 }
 
 }  // namespace rgbd::capture

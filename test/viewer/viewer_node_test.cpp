@@ -27,11 +27,17 @@ NodeOptions memq() {
   return o;
 }
 
-void publishAll(LcmNode& node, int64_t seq, bool segments = true, bool detections = true) {
+// `undecodable`: the depth is labelled zstd but is no Zstandard frame (it passes validation).
+void publishAll(LcmNode& node, int64_t seq, bool segments = true, bool detections = true, bool undecodable = false) {
   const RgbdFrame f = makeFrame(seq);
   FrameEncoding enc;
   enc.color = ColorEncoding::kRaw;  // exact pixels through the codec
-  const frame_t fm = encodeFrame(f, enc);
+  frame_t fm = encodeFrame(f, enc);
+  if (undecodable) {
+    fm.depth_encoding = frame_t::DEPTH_U16_MM_ZSTD;
+    fm.depth_data.assign(16, 0xAB);
+    fm.depth_size = 16;
+  }
   node.lcm().publish(kFrameChannel, &fm);
   if (segments) {
     const segment_list_t sm = toMessage(makeSegmentation(f));
@@ -96,6 +102,29 @@ TEST(ViewerNode, CountsUnjoinableFramesAsDroppedAndRendersEveryNth) {
   EXPECT_TRUE(std::filesystem::exists(viewer.pngPath(4)));
   EXPECT_EQ(node.counters().dropped, 1);
   EXPECT_EQ(cv::imread(viewer.pngPath(2)).cols, kWidth);
+}
+
+// Frames are decoded only when rendered: an undecodable frame that --every skips costs
+// nothing and is not looked at; one that would be rendered is rejected, not drawn.
+TEST(ViewerNode, DecodesOnlyTheFramesItRenders) {
+  rgbd::test::TempDir dir;
+  LcmNode node(memq());
+  ViewerNodeOptions o;
+  o.out_dir = dir.str();
+  o.every = 2;
+  o.panels = {"overlay"};
+  ViewerNode viewer(node, o);
+  publishAll(node, 1);
+  publishAll(node, 2, true, true, true);  // skipped by --every: never decoded
+  publishAll(node, 3, true, true, true);  // to be rendered: fails to decode
+  publishAll(node, 4);
+  spin(node);
+  EXPECT_EQ(viewer.joined(), 4);
+  EXPECT_EQ(viewer.rendered(), 1);
+  EXPECT_TRUE(std::filesystem::exists(viewer.pngPath(1)));
+  EXPECT_FALSE(std::filesystem::exists(viewer.pngPath(3)));
+  EXPECT_EQ(node.counters().rejected, 1);
+  EXPECT_NE(node.counters().last_error.find("frame 3"), std::string::npos) << node.counters().last_error;
 }
 
 TEST(ViewerNode, MalformedMessagesAreRejectedNotRendered) {

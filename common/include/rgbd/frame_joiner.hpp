@@ -5,9 +5,8 @@
 // looped recording reuses capture times, never both). Bounded buffers wait for
 // the missing parts; what cannot be joined is dropped and counted.
 //
-// Works on any types with `seq` and `utime` members: rgbd::frame_t +
-// rgbd::segment_list_t in hog-detector (decoded only once joined), RgbdFrame +
-// Segmentation + DetectionList in rgbd-viewer.
+// Works on any types with `seq` and `utime` members: the messages themselves in
+// hog-detector and rgbd-viewer, so that only the frames used are decoded.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

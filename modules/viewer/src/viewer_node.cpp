@@ -118,32 +118,16 @@ ViewerNode::ViewerNode(LcmNode& node, ViewerNodeOptions options)
   }
 
   node_.subscribe<frame_t>(
-      options_.frame_channel,
-      [this](const frame_t& msg) {
-        try {
-          handle(joiner_.addFrame(decodeFrame(msg)));
-        } catch (const std::exception& e) {
-          node_.reject(options_.frame_channel, "frame " + std::to_string(msg.seq) + ": " + e.what());
-        }
-      },
-      options_.queue);
+      options_.frame_channel, [this](const frame_t& msg) { handle(joiner_.addFrame(msg)); }, options_.queue);
   // Gaps on these channels are the frame channel's gaps again: count them once, there.
   if (!options_.segments_channel.empty())
     node_.subscribe<segment_list_t>(
         options_.segments_channel,
-        [this](const segment_list_t& msg) {
-          try {
-            handle(joiner_.addSegments(fromMessage(msg)));
-          } catch (const std::exception& e) {
-            node_.reject(options_.segments_channel, "segments " + std::to_string(msg.seq) + ": " + e.what());
-          }
-        },
-        options_.queue, false);
+        [this](const segment_list_t& msg) { handle(joiner_.addSegments(msg)); }, options_.queue, false);
   if (!options_.detections_channel.empty())
     node_.subscribe<detection_list_t>(
         options_.detections_channel,
-        [this](const detection_list_t& msg) { handle(joiner_.addDetections(fromMessage(msg))); }, options_.queue,
-        false);
+        [this](const detection_list_t& msg) { handle(joiner_.addDetections(msg)); }, options_.queue, false);
 }
 
 ViewerNode::~ViewerNode() {
@@ -194,10 +178,23 @@ void ViewerNode::handle(std::optional<JoinedFrame> joined) {
   if (!joined) return;
   if (joined_++ % options_.every != 0 || done()) return;
   // Called from LCM's C callback: nothing may escape from here.
+  RgbdFrame frame;
+  std::optional<Segmentation> segments;
+  std::optional<DetectionList> detections;
+  const std::string* channel = &options_.frame_channel;
+  try {  // the messages were validated on receipt; what still fails to decode is rejected
+    frame = decodeFrame(joined->frame);
+    channel = &options_.segments_channel;
+    if (joined->segments) segments = fromMessage(*joined->segments);
+    channel = &options_.detections_channel;
+    if (joined->detections) detections = fromMessage(*joined->detections);
+  } catch (const std::exception& e) {
+    node_.reject(*channel, "frame " + std::to_string(joined->frame.seq) + ": " + e.what());
+    return;
+  }
   try {
-    const cv::Mat panel = toBgr(renderPanel(joined->frame, joined->segments ? &*joined->segments : nullptr,
-                                            joined->detections ? &*joined->detections : nullptr,
-                                            truthFor(joined->frame.utime), options_.panel));
+    const cv::Mat panel = toBgr(renderPanel(frame, segments ? &*segments : nullptr, detections ? &*detections : nullptr,
+                                            truthFor(frame.utime), options_.panel));
     if (options_.display) {
       cv::imshow(kWindow, panel);
       pollWindow();

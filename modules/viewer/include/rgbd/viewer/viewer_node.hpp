@@ -8,14 +8,19 @@
 #include <string>
 #include <vector>
 
+#include "rgbd/detection_list_t.hpp"
 #include "rgbd/frame_joiner.hpp"
+#include "rgbd/frame_t.hpp"
 #include "rgbd/lcm_node.hpp"
+#include "rgbd/segment_list_t.hpp"
 #include "rgbd/viewer/render.hpp"
 
 namespace rgbd::viewer {
 
-/// A frame with its segments and detections (each absent when its channel is off).
-using ViewerJoiner = FrameJoiner<RgbdFrame, Segmentation, DetectionList>;
+/// A frame with its segments and detections (each absent when its channel is off), as
+/// messages: only the Nth joined frame is decoded (a JPEG, the depth and the label image
+/// cost ~3 ms a frame that --every 15 would throw away 14 times).
+using ViewerJoiner = FrameJoiner<frame_t, segment_list_t, detection_list_t>;
 using JoinedFrame = ViewerJoiner::Joined;
 
 struct ViewerNodeOptions {

@@ -60,7 +60,7 @@ frame_t encodeFrame(const RgbdFrame& frame, const FrameEncoding& encoding) {
   return msg;
 }
 
-RgbdFrame decodeFrame(const frame_t& msg) {
+RgbdFrame decodeColour(const frame_t& msg) {
   RgbdFrame frame;
   frame.utime = msg.utime;
   frame.seq = msg.seq;
@@ -90,7 +90,12 @@ RgbdFrame decodeFrame(const frame_t& msg) {
   } else {
     throw CodecError("unknown colour encoding " + std::to_string(msg.color_encoding));
   }
+  return frame;
+}
 
+RgbdFrame decodeFrame(const frame_t& msg) {
+  RgbdFrame frame = decodeColour(msg);
+  const size_t pixels = static_cast<size_t>(msg.width) * static_cast<size_t>(msg.height);
   frame.depth = cv::Mat(msg.height, msg.width, CV_16UC1);
   const size_t depth_bytes = pixels * 2;
   if (msg.depth_encoding == frame_t::DEPTH_U16_MM_ZLIB) {

@@ -157,6 +157,18 @@ TEST(FrameCodec, CompressedDepthIsExactAndJpegIsClose) {
   for (int c = 0; c < 3; ++c) EXPECT_LT(mean[c], 4.0) << "channel " << c;
 }
 
+TEST(FrameCodec, DecodeColourLeavesTheDepthOut) {
+  const RgbdFrame f = gradientFrame();
+  const frame_t msg = encodeFrame(f, {});
+  const RgbdFrame all = decodeFrame(msg), colour = decodeColour(msg);
+  EXPECT_TRUE(colour.depth.empty());
+  ASSERT_EQ(colour.color.size(), all.color.size());
+  EXPECT_EQ(cv::norm(colour.color, all.color, cv::NORM_INF), 0.0);
+  EXPECT_EQ(colour.seq, all.seq);
+  EXPECT_EQ(colour.utime, all.utime);
+  EXPECT_EQ(colour.camera.fx, all.camera.fx);
+}
+
 TEST(FrameCodec, RejectsMismatchedImages) {
   RgbdFrame f = gradientFrame();
   f.depth = cv::Mat::zeros(240, 320, CV_16UC1);

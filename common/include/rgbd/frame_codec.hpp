@@ -39,6 +39,9 @@ frame_t encodeFrame(const RgbdFrame& frame, const FrameEncoding& encoding);
 /// Decodes a validated frame message; throws CodecError naming what is wrong.
 RgbdFrame decodeFrame(const frame_t& msg);
 
+/// The same without the depth (left empty), for a consumer that reads colour only.
+RgbdFrame decodeColour(const frame_t& msg);
+
 /// Loads a 16-bit depth image in metres*scale and converts to millimetres (0 stays 0).
 cv::Mat depthToMillimetres(const cv::Mat& depth16, double units_per_metre);
 

@@ -68,7 +68,7 @@ void DetectorNode::handle(std::optional<Joiner::Joined> joined) {
   ++joined_;
   // Called from LCM's C callback: nothing may escape from here.
   try {
-    const RgbdFrame frame = decodeFrame(joined->frame);
+    const RgbdFrame frame = decodeColour(joined->frame);  // the detectors read no depth
     const Segmentation segmentation = fromMessage(*joined->segments);
     const DetectionList list = detector_.detect(frame, segmentation);
     node_.publish(options_.detections_channel, toMessage(list));

@@ -117,7 +117,7 @@ std::map<std::string, StageCost> inProcessCosts(const std::string& source_uri, b
     const std::vector<uint8_t> seg_bytes = timed(io, [&] { return bytesOf(toMessage(seg)); });
     segmenting.with_messages_ms += io;
     io = 0;
-    const RgbdFrame seen = timed(io, [&] { return decodeFrame(messageOf<frame_t>(frame_bytes)); });
+    const RgbdFrame seen = timed(io, [&] { return decodeColour(messageOf<frame_t>(frame_bytes)); });
     const Segmentation segs = timed(io, [&] { return fromMessage(messageOf<segment_list_t>(seg_bytes)); });
     const DetectionList list = timed(detecting.algorithm_ms, [&] { return detector->detect(seen, segs); });
     timed(io, [&] { return bytesOf(toMessage(list)); });

@@ -25,16 +25,6 @@ void installSignalHandlers() {
   signal(SIGPIPE, SIG_IGN);
 }
 
-// A node allocates and frees a few megabytes a frame (decoded images, clouds, messages).
-// glibc's defaults hand large blocks back to the kernel on free (munmap, heap trim), so every
-// frame touched fresh pages again: 450 page faults a frame in hog-detector, and on a
-// virtual machine a JPEG decode cost 6-7 ms instead of 1.3. Kept, the memory is reused;
-// a node's footprint stays at its high-water mark, which a 30 Hz process reaches in a frame.
-void keepFreedMemory() {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // blocks up to 32 MiB come from the heap (glibc's maximum)
-  mallopt(M_TRIM_THRESHOLD, 256 << 20); // and the heap keeps up to 256 MiB free at its top
-}
-
 std::string hostName() {
   char buf[256] = {0};
   if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
@@ -42,6 +32,11 @@ std::string hostName() {
 }
 
 }  // namespace
+
+void keepFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);   // blocks up to 64 MiB come from the heap
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);  // and the heap keeps up to 256 MiB free at its top
+}
 
 int64_t nowMicros() {
   using namespace std::chrono;

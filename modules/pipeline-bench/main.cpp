@@ -2,7 +2,6 @@
 // sensor's 30 Hz and flat out, in fast and paper mode, and measures per stage
 // and end to end (capture time -> detections): throughput, latency
 // p50/p95/p99, dropped frames, CPU and memory of every process.
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -96,11 +95,9 @@ struct BenchOptions {
   double duration = 20, warmup = 3, tail = 6;
   int in_process_frames = 60;
   bool private_network = true;
-  // What cloud-filter, segmenter and kinect-capture set for themselves (mallopt in
-  // their main): keep frame-sized buffers in the heap instead of mapping fresh
-  // pages for each (page faults were 25-30% of every node's CPU). Given to every
-  // module, so a node that does not set it yet (hog-detector) is measured with it too.
-  std::string tunables = "glibc.malloc.mmap_threshold=67108864:glibc.malloc.trim_threshold=268435456";
+  // For experiments with the heap: every node already keeps freed memory itself
+  // (rgbd::keepFreedMemory in LcmNode), so the default gives nothing.
+  std::string tunables;
   std::string configFolder() const { return fs::path(pipeline_file).parent_path().string(); }
 };
 
@@ -247,9 +244,7 @@ int main(int argc, char** argv) {
   BenchOptions o;
   addOptions(app, o);
   if (int rc = parseCommandLine(app, argc, argv); rc >= 0) return rc;
-  // The heap as cloud-filter, segmenter and kinect-capture set theirs, for the stages run in process.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  keepFreedMemory();  // the heap as the nodes set theirs, for the stages run in process
 
   launcher::PipelineConfig base;
   try {

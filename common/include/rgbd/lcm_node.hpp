@@ -32,6 +32,14 @@ struct HasSeq : std::false_type {};
 template <class T>
 struct HasSeq<T, std::void_t<decltype(std::declval<T>().seq)>> : std::true_type {};
 
+/// Sets the process's malloc to keep freed memory for reuse (mallopt). A node allocates
+/// and frees megabytes a frame (decoded images, clouds, messages); with glibc's defaults
+/// each was handed back to the kernel, and the next frame paid fresh page faults: 25-30 %
+/// of a node's CPU, 450 faults a frame in hog-detector, a JPEG decode 7.2 ms instead of
+/// 1.3 on a VM. The footprint stays at its high-water mark, reached in the first frames.
+/// LcmNode calls it; call it in a program that runs the stages without one.
+void keepFreedMemory();
+
 /// Microseconds since the Unix epoch.
 int64_t nowMicros();
 
@@ -61,8 +69,7 @@ struct NodeCounters {
 class LcmNode {
  public:
   /// Opens the LCM URL; throws std::runtime_error naming the URL when it cannot.
-  /// Also sets the process's malloc to keep freed memory for reuse (mallopt), so that
-  /// the buffers of each frame do not cost fresh page faults at 30 Hz.
+  /// Also calls keepFreedMemory().
   explicit LcmNode(NodeOptions options);
   ~LcmNode();
   LcmNode(const LcmNode&) = delete;

@@ -1,5 +1,4 @@
 // cloud-filter: RGBD_FRAME (rgbd::frame_t) -> RGBD_CLOUD (rgbd::point_cloud_t).
-#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -15,11 +14,6 @@
 #include "rgbd/status_t.hpp"
 
 int main(int argc, char** argv) {
-  // Frame-sized buffers (0.3-4 MB) come and go every frame. By default glibc
-  // maps and unmaps each one, and touching fresh pages cost more CPU than the
-  // filter itself (perf: ~30% of this node in page faults). Keep them in the heap.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app("cloud-filter: filters RGB-D frames into point clouds with colours and normals (report 3.1)");
   rgbd::NodeOptions node_options;
   node_options.module = "cloud-filter";

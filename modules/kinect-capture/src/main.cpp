@@ -3,7 +3,6 @@
 // number and its capture time. The loop (pacing, retries) is CaptureLoop
 // (capture_loop.hpp); a live sensor that is lost is retried with the node's
 // status DEGRADED; a file source that fails ends the program.
-#include <malloc.h>
 
 #include <cstdio>
 
@@ -16,10 +15,6 @@ using namespace rgbd;
 using namespace rgbd::capture;
 
 int main(int argc, char** argv) {
-  // Frame-sized buffers (0.1-1.5 MB) come and go every frame; without this glibc
-  // maps and unmaps each one and pays the page faults of fresh pages every time.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"kinect-capture: publishes RGB-D frames (rgbd::frame_t) from a sensor, a recording or a dataset"};
   NodeOptions node_options;
   node_options.module = "kinect-capture";

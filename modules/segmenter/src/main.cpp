@@ -1,5 +1,4 @@
 // segmenter: RGBD_CLOUD (rgbd::point_cloud_t) -> RGBD_SEGMENTS (rgbd::segment_list_t).
-#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -13,10 +12,6 @@
 #include "rgbd/stage_runner.hpp"
 
 int main(int argc, char** argv) {
-  // Cloud-sized buffers (1-4 MB) come and go every frame; without this glibc maps
-  // and unmaps each one and the page faults of fresh pages cost ~25% of the node (perf).
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app("segmenter: segments filtered point clouds into object hypotheses (report 3.2)");
   rgbd::NodeOptions node_options;
   node_options.module = "segmenter";

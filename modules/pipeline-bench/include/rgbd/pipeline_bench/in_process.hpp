@@ -19,7 +19,7 @@ struct StageCost {
 /// segmenter and hog-detector on the first `frames` frames of `source_uri` (kinect-capture's
 /// URIs), in fast or paper mode, with the YAML files of `config_dir` as the nodes read them
 /// (hog-detector: whitened-hog alone; capture: raw colour and depth, as config/bench.yaml).
-/// The caller sets the heap as the nodes do (mallopt in their main), or page faults are counted
+/// The caller sets the heap as the nodes do (rgbd::keepFreedMemory), or page faults are counted
 /// that the nodes do not pay. Throws std::runtime_error with a one-line reason (source, config).
 std::map<std::string, StageCost> inProcessCosts(const std::string& source_uri, bool paper_mode, int frames,
                                                 const std::string& config_dir);

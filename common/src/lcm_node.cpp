@@ -62,6 +62,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& options) {
 LcmNode::LcmNode(NodeOptions options)
     : options_(std::move(options)), url_(resolveLcmUrl(options_.lcm_url)), host_(hostName()),
       state_(status_t::STATE_WAITING) {
+  // A program has one node; a new one starts unstopped, so that tests can run several
+  // in one process after one of them requested a stop (the handlers come after it).
+  g_stop.store(false);
   installSignalHandlers();
   keepFreedMemory();
   lcm_ = std::make_unique<lcm::LCM>(url_);

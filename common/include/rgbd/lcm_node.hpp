@@ -99,7 +99,8 @@ class LcmNode {
   /// sends a last heartbeat (STOPPING) and logs the counters. Returns 0: a stop is
   /// the normal end of a node, and main can return it as the exit code.
   int run();
-  /// False once SIGINT or SIGTERM arrived (or requestStop was called).
+  /// False once SIGINT or SIGTERM arrived (or requestStop was called) since the
+  /// newest LcmNode of the process was made.
   bool ok() const;
   static void requestStop();
 

@@ -33,7 +33,7 @@ target_link_libraries(rgbd-export PRIVATE rgbd_capture rgbd_node)
 if(RGBD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench-capture-encoding bench/encoding_bench.cpp)
-  target_link_libraries(bench-capture-encoding PRIVATE rgbd_core benchmark::benchmark)
+  target_link_libraries(bench-capture-encoding PRIVATE rgbd_node benchmark::benchmark)
   target_compile_definitions(bench-capture-encoding PRIVATE RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}")
 endif()
 

@@ -1,6 +1,7 @@
 // Encode/decode cost of a 640x480 frame (common's encodeFrame/decodeFrame) on the
-// real TUM frame: JPEG colour at a few qualities, zlib depth at a few levels.
-// Counters: bytes per encoded frame. Not run by ctest.
+// real TUM frame: JPEG colour at a few qualities, zlib and zstd depth at a few levels.
+// Counters: bytes per encoded frame. Not run by ctest. The heap is kept as the nodes keep
+// theirs (rgbd::keepFreedMemory): without it zstd 3 measured 4-6 ms of page faults, not 1.1.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/frame_t.hpp"
+#include "rgbd/lcm_node.hpp"
 
 namespace {
 
@@ -31,43 +33,19 @@ const rgbd::RgbdFrame& tumFrame() {
   return frame;
 }
 
-rgbd::FrameEncoding colourOnly(int quality) {
+rgbd::FrameEncoding colourOnly(int quality) {  // 0 = raw
   rgbd::FrameEncoding e;
   e.color = quality > 0 ? rgbd::ColorEncoding::kJpeg : rgbd::ColorEncoding::kRaw;
   e.jpeg_quality = quality > 0 ? quality : 90;
   e.depth = rgbd::DepthEncoding::kRaw;
   return e;
 }
-
-rgbd::FrameEncoding depthOnly(int level) {
+rgbd::FrameEncoding zlibOnly(int level) {  // -1 = raw
   rgbd::FrameEncoding e;
   e.color = rgbd::ColorEncoding::kRaw;
   e.depth = level >= 0 ? rgbd::DepthEncoding::kZlib : rgbd::DepthEncoding::kRaw;
   e.zlib_level = level >= 0 ? level : 1;
   return e;
-}
-
-void BM_JpegEncode(benchmark::State& state) {
-  const auto enc = colourOnly(static_cast<int>(state.range(0)));
-  rgbd::frame_t msg;
-  for (auto _ : state) benchmark::DoNotOptimize(msg = rgbd::encodeFrame(tumFrame(), enc));
-  state.counters["colour_bytes"] = msg.color_size;
-}
-void BM_JpegDecode(benchmark::State& state) {
-  const rgbd::frame_t msg = rgbd::encodeFrame(tumFrame(), colourOnly(static_cast<int>(state.range(0))));
-  for (auto _ : state) benchmark::DoNotOptimize(rgbd::decodeFrame(msg));
-  state.counters["colour_bytes"] = msg.color_size;
-}
-void BM_ZlibEncode(benchmark::State& state) {
-  const auto enc = depthOnly(static_cast<int>(state.range(0)));
-  rgbd::frame_t msg;
-  for (auto _ : state) benchmark::DoNotOptimize(msg = rgbd::encodeFrame(tumFrame(), enc));
-  state.counters["depth_bytes"] = msg.depth_size;
-}
-void BM_ZlibDecode(benchmark::State& state) {
-  const rgbd::frame_t msg = rgbd::encodeFrame(tumFrame(), depthOnly(static_cast<int>(state.range(0))));
-  for (auto _ : state) benchmark::DoNotOptimize(rgbd::decodeFrame(msg));
-  state.counters["depth_bytes"] = msg.depth_size;
 }
 rgbd::FrameEncoding zstdOnly(int level) {
   rgbd::FrameEncoding e;
@@ -76,17 +54,26 @@ rgbd::FrameEncoding zstdOnly(int level) {
   e.zstd_level = level;
   return e;
 }
-void BM_ZstdEncode(benchmark::State& state) {
-  const auto enc = zstdOnly(static_cast<int>(state.range(0)));
+
+// The TUM frame encoded (or decoded) with `enc`; the counter is the encoded colour or depth size.
+void encodeLoop(benchmark::State& state, const rgbd::FrameEncoding& enc, bool count_colour) {
   rgbd::frame_t msg;
   for (auto _ : state) benchmark::DoNotOptimize(msg = rgbd::encodeFrame(tumFrame(), enc));
-  state.counters["depth_bytes"] = msg.depth_size;
+  state.counters[count_colour ? "colour_bytes" : "depth_bytes"] = count_colour ? msg.color_size : msg.depth_size;
 }
-void BM_ZstdDecode(benchmark::State& state) {
-  const rgbd::frame_t msg = rgbd::encodeFrame(tumFrame(), zstdOnly(static_cast<int>(state.range(0))));
+void decodeLoop(benchmark::State& state, const rgbd::FrameEncoding& enc, bool count_colour) {
+  const rgbd::frame_t msg = rgbd::encodeFrame(tumFrame(), enc);
   for (auto _ : state) benchmark::DoNotOptimize(rgbd::decodeFrame(msg));
-  state.counters["depth_bytes"] = msg.depth_size;
+  state.counters[count_colour ? "colour_bytes" : "depth_bytes"] = count_colour ? msg.color_size : msg.depth_size;
 }
+int arg(const benchmark::State& state) { return static_cast<int>(state.range(0)); }
+
+void BM_JpegEncode(benchmark::State& s) { encodeLoop(s, colourOnly(arg(s)), true); }
+void BM_JpegDecode(benchmark::State& s) { decodeLoop(s, colourOnly(arg(s)), true); }
+void BM_ZlibEncode(benchmark::State& s) { encodeLoop(s, zlibOnly(arg(s)), false); }
+void BM_ZlibDecode(benchmark::State& s) { decodeLoop(s, zlibOnly(arg(s)), false); }
+void BM_ZstdEncode(benchmark::State& s) { encodeLoop(s, zstdOnly(arg(s)), false); }
+void BM_ZstdDecode(benchmark::State& s) { decodeLoop(s, zstdOnly(arg(s)), false); }
 
 // The node's default (JPEG 90 + zstd 1) as one message, and the raw baseline.
 void BM_DefaultFrame(benchmark::State& state) {
@@ -113,4 +100,12 @@ BENCHMARK(BM_ZlibDecode)->Arg(-1)->Arg(1)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmar
 BENCHMARK(BM_ZstdEncode)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ZstdDecode)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DefaultFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+
+int main(int argc, char** argv) {
+  rgbd::keepFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

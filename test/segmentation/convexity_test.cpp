@@ -100,6 +100,50 @@ rgbd::FilteredCloud foldedSheet(bool concave) {
   return fc;
 }
 
+/// A flat sheet at z = 1 m printed in two colours (Lab distance ~80, so the
+/// grid pass splits it) at x = 0, one grid column into a convex_patch tile, so
+/// the tiling clips the left colour's last column into slices of 6 points.
+/// Those points' normals lean 20 degrees toward the line, a shallow valley (as
+/// a lid's edge disturbs the tangents of mOSD test55's flat box top): only the
+/// slices see it; the patches of 36 points left of them do not.
+rgbd::FilteredCloud twoColourSheet() {
+  rgbd::FilteredCloud fc = foldedSheet(false);
+  const int w = static_cast<int>(fc.cloud->width), h = static_cast<int>(fc.cloud->height);
+  const int line = 6 * 6 + 1;  // first column of the right colour: the 7th tile's second column
+  const Eigen::Vector3f leaning = Eigen::Vector3f(std::tan(20.0f * static_cast<float>(M_PI) / 180.0f), 0, -1).normalized();
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      rgbd::CloudPoint& p = fc.cloud->points[r * w + c];
+      p.z = 1.0f;
+      const Eigen::Vector3f n = c == line - 1 ? leaning : Eigen::Vector3f(0, 0, -1);
+      p.normal_x = n.x(), p.normal_y = n.y(), p.normal_z = n.z();
+      const bool left = c < line;
+      p.r = left ? 200 : 40, p.g = 60, p.b = left ? 40 : 200;
+    }
+  return fc;
+}
+
+size_t convexSegmentsOfTwoColourSheet(int patch_support) {
+  rgbd::SegmenterParams p;
+  p.normal_dot_threshold = 0.9;  // 26 degrees: the grid pass keeps the leaning column with its colour
+  p.remove_planes = false;
+  p.convexity = true;
+  p.grid_concavity = 0;
+  p.min_points = 40;
+  p.convex_patch = 6;
+  p.convex_patch_support = patch_support;
+  rgbd::Segmenter segmenter(p);
+  return segmenter.compute(twoColourSheet()).segments.size();
+}
+
+TEST(Convexity, ClippedPatchesTakeTheirNeighboursNormals) {
+  // The slices' connections across the line all look concave by 20 degrees, more
+  // than convex_tolerance: cut. Widened by the patches beside them (7 > 6 points),
+  // their normals lean ~7 degrees and the flat sheet is one segment.
+  EXPECT_EQ(convexSegmentsOfTwoColourSheet(0), 2u);
+  EXPECT_EQ(convexSegmentsOfTwoColourSheet(7), 1u);
+}
+
 /// Segments of the grid pass alone (no merging pass, no planes removed).
 size_t gridSegmentsOfSheet(bool concave, double grid_concavity) {
   rgbd::SegmenterParams p;
@@ -140,4 +184,8 @@ TEST(Convexity, RejectsBadPatchParameters) {
   EXPECT_NE(p.problem().find("convex_step"), std::string::npos);
   p.convex_step = 0.002;
   EXPECT_TRUE(p.problem().empty()) << p.problem();
+  p.convex_patch_support = p.convex_patch * p.convex_patch + 1;  // more points than a patch has
+  EXPECT_NE(p.problem().find("convex_patch_support"), std::string::npos);
+  p.convex_patch_support = -1;
+  EXPECT_NE(p.problem().find("convex_patch_support"), std::string::npos);
 }

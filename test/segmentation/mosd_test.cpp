@@ -48,9 +48,9 @@ TEST(Mosd, FastModeReachesTheStatedOverlap) {
 TEST(Mosd, ConvexitySetUpReachesTheStatedOverlap) {
   RGBD_REQUIRE_SHARED_DATA(first, "mosd/test0.pcd");
   const rgbd::SegmentationScore total = scoreDevFrames(rgbd::test::convexitySetUp(), first);
-  EXPECT_GE(total.weightedOverlap(), 0.95);  // measured 0.956 (PCL LCCP 0.955)
-  EXPECT_GE(total.recall(), 0.96);           // measured 0.970 (PCL LCCP 0.990)
-  EXPECT_LE(total.over_segmented, 7);        // measured 6
+  EXPECT_GE(total.weightedOverlap(), 0.958);  // measured 0.960 (PCL LCCP 0.955)
+  EXPECT_GE(total.recall(), 0.96);            // measured 0.970 (PCL LCCP 0.990)
+  EXPECT_LE(total.over_segmented, 6);         // measured 5
 }
 
 TEST(Mosd, ConvexitySetUpOnTheLearnFrames) {

@@ -13,9 +13,11 @@ namespace rgbd::detail {
 namespace {
 
 struct Patch {
-  int rep = -1;  ///< a grid point of the patch
+  int rep = -1;   ///< a grid point of the patch
+  int tile = -1;  ///< index of its tile, row-major
   int n = 0, nn = 0;
   Eigen::Vector3f sum = Eigen::Vector3f::Zero(), normal_sum = Eigen::Vector3f::Zero();
+  Eigen::Vector3f vote_normal_sum = Eigen::Vector3f::Zero();  ///< normal_sum, widened when the patch is small
   Eigen::Vector3f centre() const { return sum / static_cast<float>(n); }
 };
 
@@ -25,6 +27,7 @@ std::vector<int> cutPatches(const Cloud& cloud, const std::vector<uint8_t>& usab
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   std::vector<int> patch(usable.size(), -1);
   std::vector<std::pair<int, int>> local;  // (component root, patch) in the current tile: a handful
+  const int tiles_wide = (w + tile - 1) / tile;
   for (int r0 = 0; r0 < h; r0 += tile) {
     for (int c0 = 0; c0 < w; c0 += tile) {
       local.clear();
@@ -38,6 +41,7 @@ std::vector<int> cutPatches(const Cloud& cloud, const std::vector<uint8_t>& usab
             local.emplace_back(root, static_cast<int>(patches.size()));
             patches.emplace_back();
             patches.back().rep = i;
+            patches.back().tile = (r0 / tile) * tiles_wide + c0 / tile;
             it = local.end() - 1;
           }
           Patch& p = patches[it->second];
@@ -59,6 +63,30 @@ std::vector<int> cutPatches(const Cloud& cloud, const std::vector<uint8_t>& usab
 uint64_t pairKey(int a, int b) {
   if (a > b) std::swap(a, b);
   return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
+}
+
+uint64_t tileKey(int tile, int root) { return (uint64_t(uint32_t(tile)) << 32) | uint32_t(root); }
+
+/// The normals that vote: a patch under `support` points is a corner of a
+/// component that the tiling clipped, and one or two points' normals scatter
+/// 20-30 degrees on a flat face (mOSD test55), more than convex_tolerance, so
+/// the connections along a clipped boundary voted to cut. Such a patch adds its
+/// component's patches in the 4 tiles beside it (diagonal ones reached past
+/// the bag of seg07 into its cabinet).
+void widenSmallPatchNormals(std::vector<Patch>& patches, DisjointSets& sets, int tiles_wide, int support) {
+  std::unordered_map<uint64_t, int> at;  // (tile, component root) -> patch: one patch each
+  for (int k = 0; k < static_cast<int>(patches.size()); ++k)
+    at[tileKey(patches[k].tile, sets.find(patches[k].rep))] = k;
+  for (Patch& p : patches) {
+    p.vote_normal_sum = p.normal_sum;
+    if (p.n >= support) continue;
+    const int root = sets.find(p.rep), tr = p.tile / tiles_wide, tc = p.tile % tiles_wide;
+    for (auto [dr, dc] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+      if (tr + dr < 0 || tc + dc < 0 || tc + dc >= tiles_wide) continue;
+      const auto it = at.find(tileKey((tr + dr) * tiles_wide + tc + dc, root));
+      if (it != at.end()) p.vote_normal_sum += patches[it->second].normal_sum;
+    }
+  }
 }
 
 /// After the objects are formed: components under `fragment` points (the strip
@@ -101,15 +129,19 @@ float stepSlack(const SegmenterParams& params, float z) {
 
 }  // namespace
 
+bool isStep(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb, const Eigen::Vector3f& nb,
+            float step_slack) {
+  const Eigen::Vector3f d = ca - cb;
+  return std::min(std::fabs(d.dot(na)), std::fabs(d.dot(nb))) > na.cross(nb).norm() * d.norm() + step_slack;
+}
+
 bool convexConnection(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb,
-                      const Eigen::Vector3f& nb, float cos_tolerance, float step_slack, bool sanity) {
+                      const Eigen::Vector3f& nb, float cos_tolerance, bool sanity) {
   const Eigen::Vector3f d = ca - cb;  // LCCP's vec_t_to_s, a = source
   const float len = d.norm();
   if (!(len > 1e-6f)) return true;
   const float cos_normals = std::clamp(na.dot(nb), -1.0f, 1.0f);
   const Eigen::Vector3f cross = na.cross(nb);
-  // A step between near-parallel patches (an occlusion, a box on a box edge-on) is no connection.
-  if (std::min(std::fabs(d.dot(na)), std::fabs(d.dot(nb))) > cross.norm() * len + step_slack) return false;
   const bool convex = (na - nb).dot(d) > 0;
   if (!convex) return cos_normals > cos_tolerance;  // a concave crease is tolerated when shallow
   if (!sanity) return true;
@@ -126,6 +158,8 @@ void mergeConvex(const Cloud& cloud, const std::vector<uint8_t>& usable, const S
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   std::vector<Patch> patches;
   const std::vector<int> patch = cutPatches(cloud, usable, params.convex_patch, sets, patches);
+  widenSmallPatchNormals(patches, sets, (w + params.convex_patch - 1) / params.convex_patch,
+                         params.convex_patch_support);
   // Grid edges, continuous in space, between patches of different components.
   std::unordered_map<uint64_t, int> edges;
   for (int r = 0; r < h; ++r) {
@@ -149,13 +183,19 @@ void mergeConvex(const Cloud& cloud, const std::vector<uint8_t>& usable, const S
   for (const auto& [key, count] : edges) {
     const Patch& a = patches[key >> 32];
     const Patch& b = patches[key & 0xFFFFFFFFu];
-    if (!(a.nn > 0 && b.nn > 0 && a.normal_sum.norm() > 0 && b.normal_sum.norm() > 0)) continue;
+    if (!(a.nn > 0 && b.nn > 0 && a.normal_sum.norm() > 0 && b.normal_sum.norm() > 0 &&
+          a.vote_normal_sum.norm() > 0 && b.vote_normal_sum.norm() > 0))
+      continue;
     const Eigen::Vector3f ca = a.centre(), cb = b.centre();
     const float z = 0.5f * (ca.z() + cb.z());
     // Depth-adaptive like the grid pass: Kinect normals get noisier with z.
     const double angle = std::min(angle0 * ((zref > 0 && z > zref) ? z / zref : 1.0), M_PI / 3);
-    const bool join = convexConnection(ca, a.normal_sum.normalized(), cb, b.normal_sum.normalized(),
-                                       static_cast<float>(std::cos(angle)), stepSlack(params, z), params.convex_sanity);
+    // A step between near-parallel patches (an occlusion, a box on a box edge-on) is no connection:
+    // a property of the two surfaces where they meet, so on the patches' own normals.
+    const bool join =
+        !isStep(ca, a.normal_sum.normalized(), cb, b.normal_sum.normalized(), stepSlack(params, z)) &&
+        convexConnection(ca, a.vote_normal_sum.normalized(), cb, b.vote_normal_sum.normalized(),
+                         static_cast<float>(std::cos(angle)), params.convex_sanity);
     Votes& v = votes[pairKey(sets.find(a.rep), sets.find(b.rep))];
     (join ? v.join : v.cut) += count;
   }

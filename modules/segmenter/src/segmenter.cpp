@@ -39,6 +39,9 @@ std::string SegmenterParams::problem() const {
   if (!(grid_concavity >= 0 && grid_concavity <= 2)) return "grid_concavity must be in [0, 2] (0 = off)";
   if (convex_patch < 2 || convex_patch > 64) return "convex_patch must be in 2..64 grid points, got " + std::to_string(convex_patch);
   if (!(convex_tolerance >= 0 && convex_tolerance <= 60)) return "convex_tolerance must be in [0, 60] degrees";
+  if (convex_patch_support < 0 || convex_patch_support > convex_patch * convex_patch)
+    return "convex_patch_support must be in 0..convex_patch^2 grid points (0 = off), got " +
+           std::to_string(convex_patch_support);
   if (convex_fragment < 0) return "convex_fragment must be >= 0 (0 = off), got " + std::to_string(convex_fragment);
   if (!(convex_step > 0 && convex_step <= distance_threshold))
     return "convex_step must be in (0, distance_threshold] metres, got " + std::to_string(convex_step);
@@ -114,6 +117,10 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("convex-step"), p.convex_step,
                  "fast: metres at 1 m (x max(1, z^2)): near-parallel patches further apart along their normals "
                  "are a step (an occlusion), not joined")
+      ->capture_default_str();
+  app.add_option(name("convex-patch-support"), p.convex_patch_support,
+                 "fast: grid points; a convexity patch with fewer (a corner the tiling clips) adds its component's "
+                 "patches in the 8 tiles around it to its normal (0 = off)")
       ->capture_default_str();
   app.add_option(name("convex-fragment"), p.convex_fragment,
                  "fast: cloud points; after joining, smaller components join their most-connected neighbour (0 = off)")

@@ -88,10 +88,14 @@ void connectGrid(const Cloud& cloud, const std::vector<uint8_t>& usable, const s
 /// Report 5.3: joins adjacent components across continuous, mostly non-concave boundaries.
 void mergeBoundaries(const Cloud& cloud, const std::vector<uint8_t>& usable, const SegmenterParams& params,
                      const GridTolerances& tol, DisjointSets& sets);
+/// Patch centres c with unit normals n are further apart along the normals than their angle and
+/// step_slack metres explain: a step between near-parallel surfaces (an occlusion), no connection.
+bool isStep(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb, const Eigen::Vector3f& nb,
+            float step_slack);
 /// LCCP's test between patch centres c and unit normals n (toward the camera): convex and sane, or a
-/// concave crease shallower than cos_tolerance; false across a step larger than step_slack metres.
+/// concave crease shallower than cos_tolerance.
 bool convexConnection(const Eigen::Vector3f& ca, const Eigen::Vector3f& na, const Eigen::Vector3f& cb,
-                      const Eigen::Vector3f& nb, float cos_tolerance, float step_slack, bool sanity);
+                      const Eigen::Vector3f& nb, float cos_tolerance, bool sanity);
 /// LCCP on the grid: components cut into patches, patches joined across convex or smooth edges.
 void mergeConvex(const Cloud& cloud, const std::vector<uint8_t>& usable, const SegmenterParams& params,
                  const GridTolerances& tol, DisjointSets& sets);

@@ -12,7 +12,7 @@ PACKAGES=(
   libopenni2-dev libopenni2-0 libfreenect-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  zlib1g-dev libzstd-dev libturbojpeg0-dev
+  zlib1g-dev libzstd-dev
   default-jdk-headless libjchart2d-java
   xvfb xauth iproute2 procps
   clang libclang-rt-14-dev

@@ -9,6 +9,7 @@
 # Usage: scripts/detector-cross-validation.sh OUT_DIR "21 22" [rgbd-train-detector options...]
 # e.g.   scripts/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
 # Needs a build (build/bin) and the shared data; ~2 min a fold on 2 cores.
+# RGBD_SEGMENTER_CONFIG: the segmenter YAML the detector trains and is evaluated with (default config/segmenter.yaml).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${RGBD_BUILD_DIR:-$here/build}/bin
@@ -17,6 +18,8 @@ out=$1 seeds=$2
 shift 2
 data=${RGBD_DATA_DIR:-$here/../shared/data}
 [[ -f $data/backpacks/instances.csv ]] || { echo "detector-cross-validation: no real data in $data" >&2; exit 1; }
+segmenter_config=${RGBD_SEGMENTER_CONFIG:-$here/config/segmenter.yaml}
+[[ -f $segmenter_config ]] || { echo "detector-cross-validation: no segmenter config $segmenter_config" >&2; exit 1; }
 mkdir -p "$out"
 # The fold configs, from the split's own lists.
 "$bin/rgbd-composite" --split train --list --data-dir "$data" > "$out/train.list"
@@ -41,7 +44,7 @@ for k in range(5):
     y += ''.join('    - %s\n' % b for i, b in enumerate(train) if i % 5 == k)
     open('%s/fold%d.yaml' % (out, k), 'w').write(y)
 PY
-cfg="--filter-config $here/config/cloud-filter.yaml --segmenter-config $here/config/segmenter.yaml"
+cfg="--filter-config $here/config/cloud-filter.yaml --segmenter-config $segmenter_config"
 for k in 0 1 2 3 4; do
   f=$out/fold$k
   calib=()

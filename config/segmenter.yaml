@@ -27,11 +27,12 @@ concavity_tolerance: 0.05   # (n_p-n_q).(p-q)/|p-q| below minus this is concave
 # fast mode: convexity (LCCP's local convexity on the grid, replaces merge when on): components cut
 # into patches of convex_patch x convex_patch grid points; where patches of two components touch,
 # centres and mean normals vote: convex or smooth joins, concave (normals > convex_tolerance apart) cuts
-convexity: false            # on with grid_concavity 0.04, plane_foot_distance 0.004, min_points 40: mOSD WOv 0.960 / 0.981,
+convexity: false            # on with grid_concavity 0.04, plane_foot_distance 0.004, min_points 40: mOSD WOv 0.956 / 0.981,
                             # but the detector trained on it finds fewer bags (modules/segmenter/README.md)
 grid_concavity: 0           # grid pass: neighbours whose normals bend concavely by more than this stay apart (0 = off)
 convex_patch: 6             # grid points
-convex_patch_support: 5     # grid points: a smaller patch (a corner the tiling clips) adds its neighbours' normals (0 = off)
+convex_patch_support: 0     # grid points: a smaller patch (a corner the tiling clips) adds its neighbours' normals (0 = off);
+                            # 5: mOSD WOv 0.960, but the detector's cross-validation on the set-up 0.375 -> 0.245
 convex_tolerance: 10        # degrees (times z / normal_reference_depth beyond it, as the normals' tolerance)
 convex_sanity: true         # LCCP's sanity check: no convex join along the crease line
 convex_min_edges: 1         # continuous grid edges of joining connections two components need

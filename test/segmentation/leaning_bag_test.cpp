@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "s
 
 // The convexity set-up (modules/segmenter/README.md) on seg07's bag, which a step slack as wide as
 // the grid's neighbour distance (convex_step 0.015) joined to the cabinet behind it (min IoU 0.39).
-// seg11's bag on the chair: min 0.81, median 0.84. Not listed: seg12's bag against the wall, pixel IoU
+// seg11's bag on the chair: min 0.81. Not listed: seg12's bag against the wall, pixel IoU
 // 0.45-0.68 (median 0.54; 0.32 before plane_foot_width bounded the foot pass, see PlaneFoot below),
 // and seg10's bag on the desk, 0.16 in frame 6 (median 0.89): a chain of one-point
 // components along its foot, each voting to join on one grid edge, reaches the desk top

@@ -59,7 +59,7 @@ struct SegmenterParams {
   bool convexity = false;
   double grid_concavity = 0.0;         ///< grid pass: neighbours with (n_p - n_q).(p - q)/|p - q| below -this stay apart (0 = off)
   int convex_patch = 6;                ///< grid points: side of the square tiles that cut components into patches
-  int convex_patch_support = 5;        ///< grid points: a smaller patch adds its neighbours' normals (0 = off)
+  int convex_patch_support = 0;        ///< grid points: a smaller patch adds its neighbours' normals (0 = off)
   double convex_tolerance = 10.0;      ///< degrees: a concave connection of patches with closer normals is kept
   bool convex_sanity = true;           ///< LCCP's sanity check: no convex join along the crease line
   int convex_min_edges = 1;            ///< continuous grid edges of joining connections two components need

@@ -32,7 +32,7 @@ convexity: false            # on with grid_concavity 0.04, plane_foot_distance 0
 grid_concavity: 0           # grid pass: neighbours whose normals bend concavely by more than this stay apart (0 = off)
 convex_patch: 6             # grid points
 convex_patch_support: 0     # grid points: a smaller patch (a corner the tiling clips) adds its neighbours' normals (0 = off);
-                            # 5: mOSD WOv 0.960, but the detector's cross-validation on the set-up 0.375 -> 0.245
+                            # 5: mOSD WOv 0.960; the detector's cross-validation on the set-up 0.375 / 0.062 -> 0.338 / 0.031
 convex_tolerance: 10        # degrees (times z / normal_reference_depth beyond it, as the normals' tolerance)
 convex_sanity: true         # LCCP's sanity check: no convex join along the crease line
 convex_min_edges: 1         # continuous grid edges of joining connections two components need

@@ -15,7 +15,7 @@ inline FrameSegmenterParams convexitySetUp() {
 }
 
 /// The set-up for segmentation alone: clipped patches widened (mOSD dev 0.956 -> 0.960; the detector's
-/// cross-validation on it falls from 0.375 to 0.245 found, docs/RESULTS.md).
+/// cross-validation on it goes from 0.375 to 0.338 found, docs/RESULTS.md).
 inline FrameSegmenterParams convexitySegmentationSetUp() {
   auto params = convexitySetUp();
   params.segmenter.convex_patch_support = 5;

@@ -74,11 +74,12 @@ uint64_t tileKey(int tile, int root) { return (uint64_t(uint32_t(tile)) << 32) |
 /// component's patches in the 4 tiles beside it (diagonal ones reached past
 /// the bag of seg07 into its cabinet).
 void widenSmallPatchNormals(std::vector<Patch>& patches, DisjointSets& sets, int tiles_wide, int support) {
+  for (Patch& p : patches) p.vote_normal_sum = p.normal_sum;
+  if (support <= 1) return;  // off: no patch is small, and no map to build
   std::unordered_map<uint64_t, int> at;  // (tile, component root) -> patch: one patch each
   for (int k = 0; k < static_cast<int>(patches.size()); ++k)
     at[tileKey(patches[k].tile, sets.find(patches[k].rep))] = k;
   for (Patch& p : patches) {
-    p.vote_normal_sum = p.normal_sum;
     if (p.n >= support) continue;
     const int root = sets.find(p.rep), tr = p.tile / tiles_wide, tc = p.tile % tiles_wide;
     for (auto [dr, dc] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {

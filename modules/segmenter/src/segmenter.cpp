@@ -120,7 +120,7 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
       ->capture_default_str();
   app.add_option(name("convex-patch-support"), p.convex_patch_support,
                  "fast: grid points; a convexity patch with fewer (a corner the tiling clips) adds its component's "
-                 "patches in the 8 tiles around it to its normal (0 = off)")
+                 "patches in the 4 tiles beside it to its normal (0 = off)")
       ->capture_default_str();
   app.add_option(name("convex-fragment"), p.convex_fragment,
                  "fast: cloud points; after joining, smaller components join their most-connected neighbour (0 = off)")

@@ -45,14 +45,24 @@ for k in range(5):
     open('%s/fold%d.yaml' % (out, k), 'w').write(y)
 PY
 cfg="--filter-config $here/config/cloud-filter.yaml --segmenter-config $segmenter_config"
+# composite DIR ARGS...: rgbd-composite into DIR unless a finished DIR is there. It writes to DIR.part
+# and renames, so a stopped run leaves no half-written folder for the next run to take as done.
+composite() {
+  local dir=$1
+  shift
+  [[ -d $dir ]] && return
+  rm -rf "$dir.part"
+  "$bin/rgbd-composite" "$@" --out "$dir.part" > /dev/null
+  mv "$dir.part" "$dir"
+}
 for k in 0 1 2 3 4; do
   f=$out/fold$k
   calib=()
   for s in 11 $seeds; do
-    [[ -d $f-fit-$s ]] || "$bin/rgbd-composite" --split train --config $f.yaml --seed $s --out $f-fit-$s > /dev/null
+    composite $f-fit-$s --split train --config $f.yaml --seed $s
     [[ $s == 11 ]] || calib+=("$f-fit-$s")
   done
-  [[ -d $f-heldout ]] || "$bin/rgbd-composite" --split unseen --config $f.yaml --seed 1 --out $f-heldout > /dev/null
+  composite $f-heldout --split unseen --config $f.yaml --seed 1
   "$bin/rgbd-train-detector" --out $f.json --split-config $f.yaml --real-templates $f-fit-11 --real-calib "${calib[@]}" \
     --real-frame-weight 3 $cfg "$@" > $f.log 2>&1
   "$bin/rgbd-train-detector" --evaluate $f.json $cfg $f-heldout/* > $f.eval 2>&1

@@ -14,6 +14,9 @@ plane_distance: 0.012       # metres from the plane at 1 m (times max(1, z^2))
 plane_angle: 20             # degrees between a point's normal and the plane's
 max_planes: 4
 plane_iterations: 200       # RANSAC hypotheses per plane
+plane_face_skips: 0         # object faces (planes under plane_min_area) the search looks past before it stops:
+                            # a near chair back has more pixels than the desk top behind it (0 = stop at the first;
+                            # 1 with convexity: seg10's bag on the desk; see modules/segmenter/README.md)
 plane_foot_distance: 0      # metres at 1 m (times max(1, z)): near-plane points that reach the plane through
                             # such points go with it (an object's foot); 0 = off. 0.004 with convexity (see README)
 plane_foot_width: 2         # grid points: the foot strip reaches this far from the plane at most
@@ -27,7 +30,7 @@ concavity_tolerance: 0.05   # (n_p-n_q).(p-q)/|p-q| below minus this is concave
 # fast mode: convexity (LCCP's local convexity on the grid, replaces merge when on): components cut
 # into patches of convex_patch x convex_patch grid points; where patches of two components touch,
 # centres and mean normals vote: convex or smooth joins, concave (normals > convex_tolerance apart) cuts
-convexity: false            # on with grid_concavity 0.04, plane_foot_distance 0.004, min_points 40: mOSD WOv 0.956 / 0.981,
+convexity: false            # on with grid_concavity 0.04, plane_foot_distance 0.004, min_points 40, plane_face_skips 1: mOSD WOv 0.956 / 0.981,
                             # but the detector trained on it finds fewer bags (modules/segmenter/README.md)
 grid_concavity: 0           # grid pass: neighbours whose normals bend concavely by more than this stay apart (0 = off)
 convex_patch: 6             # grid points

@@ -104,6 +104,9 @@ TEST(BadInput, UnusableParametersAreRejectedAtStart) {
     p = {};
     p.min_points = 0;
     EXPECT_FALSE(p.problem().empty());
+    p = {};
+    p.plane_face_skips = -1;
+    EXPECT_NE(p.problem().find("plane_face_skips"), std::string::npos);
   }
   {
     rgbd::CloudFilterParams p;

@@ -11,6 +11,7 @@ inline FrameSegmenterParams convexitySetUp() {
   params.segmenter.grid_concavity = 0.04;
   params.segmenter.plane_foot_distance = 0.004;
   params.segmenter.min_points = 40;
+  params.segmenter.plane_face_skips = 1;
   return params;
 }
 

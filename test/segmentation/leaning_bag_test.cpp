@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <opencv2/core.hpp>
@@ -68,17 +69,43 @@ INSTANTIATE_TEST_SUITE_P(Presets, LeaningBag, ::testing::Values("seg10-desk", "s
 
 // The convexity set-up (modules/segmenter/README.md) on seg07's bag, which a step slack as wide as
 // the grid's neighbour distance (convex_step 0.015) joined to the cabinet behind it (min IoU 0.39).
-// seg11's bag on the chair: min 0.81. Not listed: seg12's bag against the wall, pixel IoU
-// 0.45-0.68 (median 0.54; 0.32 before plane_foot_width bounded the foot pass, see PlaneFoot below),
-// and seg10's bag on the desk, 0.16 in frame 6 (median 0.89): a chain of one-point
-// components along its foot, each voting to join on one grid edge, reaches the desk top
-// (docs/RESULTS.md, session 16).
+// seg11's bag on the chair: min 0.81. seg10's bag on the desk: min 0.70 (frame 6), which was 0.16
+// while the plane search stopped at the chair back and left the desk top in (PlaneSearch below): a
+// chain of one-point components along the bag's foot joined it to the desk. Not listed: seg12's bag
+// against the wall, pixel IoU 0.45-0.68 (median 0.54; 0.32 before plane_foot_width bounded the foot
+// pass, see PlaneFoot below).
 class ConvexityBag : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ConvexityBag, GetsASegmentOfItsOwn) { bagIous(GetParam(), rgbd::test::convexitySetUp()); }
 
-INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers", "seg11-chair"),
+INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers", "seg11-chair", "seg10-desk"),
                          rgbd::test::DashlessName());
+
+// seg10's frame 6: the plane with the most inliers after the floor and two walls is the chair back
+// in front (0.09 m^2, under plane_min_area), not the desk top behind it (0.75 m^2). With
+// plane_face_skips 1 (the convexity set-up) the search looks past that face and removes the desk
+// top, parallel to the floor 0.76 m above it; with 0 (the default) it stops at the face.
+TEST(PlaneSearch, LooksPastTheChairBackToTheDeskTop) {
+  rgbd::synth::SequenceSpec spec = rgbd::synth::preset("seg10-desk");
+  spec.frames = 8;
+  const rgbd::synth::SequenceGenerator gen(spec, 1);
+  const rgbd::synth::SynthFrame f = gen.render(6);
+  auto deskTops = [&](int face_skips) {
+    auto params = rgbd::FrameSegmenterParams::fromConfig();
+    EXPECT_EQ(params.segmenter.plane_face_skips, 0) << "the default";
+    params.segmenter.plane_face_skips = face_skips;
+    rgbd::FrameSegmenter segmenter(params);
+    segmenter.compute(f.frame);
+    const std::vector<rgbd::Plane>& planes = segmenter.segmenter().planes();
+    EXPECT_FALSE(planes.empty());
+    int n = 0;
+    for (const rgbd::Plane& p : planes)
+      n += !planes.empty() && p.normal.dot(planes.front().normal) > 0.99f && std::fabs(p.d - planes.front().d) > 0.5f;
+    return n;
+  };
+  EXPECT_EQ(deskTops(1), 1);
+  EXPECT_EQ(deskTops(0), 0) << "without the skip the search stops at the chair back";
+}
 
 // The foot pass (plane_foot_distance, used by the convexity set-up) takes a strip of grid points
 // along a removed plane. seg12's bag leans on the wall at a shallow angle, so its back stays within

@@ -85,8 +85,14 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
     if (std::fabs(pl.signedDistance(p.getVector3fMap())) > pd * z2) return false;
     return !(std::fabs(normalOf(p).dot(pl.normal)) < cos_angle);
   };
-  for (int k = 0; k < params.max_planes; ++k) {
-    const std::vector<int> sample = sparseSample(cloud, usable);
+  // The search runs on `searchable`: the usable points less the object faces it found on the way.
+  // The plane with the most sample inliers can be a near object's face (seg10's chair back, 0.09 m^2)
+  // while the desk top behind it (0.75 m^2) has fewer pixels; stopping there left the desk top in
+  // and a bag standing on it joined the desk. A face stays usable: it is an object.
+  std::vector<uint8_t> searchable = usable;
+  int faces = 0;
+  for (int k = 0; k < params.max_planes;) {
+    const std::vector<int> sample = sparseSample(cloud, searchable);
     if (sample.size() < 30) break;
     const SampleArrays arrays(cloud, sample, pd);
     Plane best;
@@ -120,18 +126,23 @@ std::vector<Plane> removePlanes(const FilteredCloud& fc, const SegmenterParams& 
     std::vector<int> members;
     double area = 0;
     for (int i = 0; i < n; ++i) {
-      if (!usable[i]) continue;
+      if (!searchable[i]) continue;
       const CloudPoint& p = cloud.points[i];
       if (!inlier(refined, p)) continue;
       members.push_back(i);
       const float cosv = std::fabs(refined.normal.dot(p.getVector3fMap().normalized()));
       area += pixel_area * p.z * p.z / std::max(0.2f, cosv);
     }
-    if (area < params.plane_min_area) break;  // the largest plane left is an object face
+    if (area < params.plane_min_area) {  // an object's face
+      if (faces++ >= params.plane_face_skips) break;
+      for (int i : members) searchable[i] = 0;
+      continue;
+    }
     refined.inliers = static_cast<int>(members.size());
     refined.area = static_cast<float>(area);
-    for (int i : members) usable[i] = 0;
+    for (int i : members) usable[i] = searchable[i] = 0;
     planes.push_back(refined);
+    ++k;
   }
   return planes;
 }

@@ -27,6 +27,8 @@ std::string SegmenterParams::problem() const {
   if (!pos(plane_angle) || plane_angle > 90) return "plane_angle must be in (0, 90] degrees, got " + std::to_string(plane_angle);
   if (max_planes < 0 || max_planes > 20) return "max_planes must be in 0..20, got " + std::to_string(max_planes);
   if (plane_iterations < 1 || plane_iterations > 100000) return "plane_iterations must be in 1..100000";
+  if (plane_face_skips < 0 || plane_face_skips > 20)
+    return "plane_face_skips must be in 0..20, got " + std::to_string(plane_face_skips);
   if (!(plane_foot_distance >= 0 && plane_foot_distance <= plane_distance))
     return "plane_foot_distance must be in [0, plane_distance] metres (0 = off), got " + std::to_string(plane_foot_distance);
   if (plane_foot_width < 1 || plane_foot_width > 100)
@@ -85,6 +87,9 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
       ->capture_default_str();
   app.add_option(name("max-planes"), p.max_planes, "fast: planes removed at most")->capture_default_str();
   app.add_option(name("plane-iterations"), p.plane_iterations, "fast: RANSAC hypotheses per plane")
+      ->capture_default_str();
+  app.add_option(name("plane-face-skips"), p.plane_face_skips,
+                 "fast: planes under plane-min-area (object faces) the search looks past before it stops")
       ->capture_default_str();
   app.add_option(name("merge"), p.merge, "fast: merge adjacent segments across continuous, non-concave boundaries")
       ->capture_default_str();

@@ -39,6 +39,10 @@ struct SegmenterParams {
   double plane_angle = 20.0;           ///< degrees between a point's normal and the plane's for an inlier
   int max_planes = 4;
   int plane_iterations = 200;          ///< RANSAC hypotheses per plane
+  /// object faces (planes under plane_min_area) the search leaves out and looks past, at most; then
+  /// it stops. A near chair back has more pixels than the desk top behind it (0 = stop at the first;
+  /// 1 in the convexity set-up: with merge it cost the detector a frame on the unseen real split)
+  int plane_face_skips = 0;
   /// metres from a removed plane at 1 m (x max(1, z)): an object's foot, the points this close to the
   /// plane that reach it through such points, goes with the plane. The smoothed normals there blend
   /// the object's side with the plane, so the angle test kept them (0 = off). The strip is a few

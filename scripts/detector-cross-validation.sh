@@ -68,5 +68,6 @@ for k in 0 1 2 3 4; do
   "$bin/rgbd-train-detector" --evaluate $f.json $cfg $f-heldout/* > $f.eval 2>&1
   grep '^| all' $f.eval | sed "s/^/fold $k /"
 done
-cat "$out"/fold?.eval | awk -F'|' '$2 !~ /all|sequence|---/ && NF > 5 { l += $3; f += $3 * $4; b += $5; fp += $5 * $6 }
+# The sequence rows: not the header, the rule or "all" (a name may hold "all": milk_cartoon_all_...).
+cat "$out"/fold?.eval | awk -F'|' '$2 !~ /^ (all|sequence) $/ && $2 !~ /---/ && NF > 5 { l += $3; f += $3 * $4; b += $5; fp += $5 * $6 }
   END { printf "pooled: found %.3f of %d frames with a backpack, %.3f false positives per frame without (%d)\n", f / l, l, fp / b, b }'

@@ -81,7 +81,7 @@ TEST_P(ConvexityBag, GetsASegmentOfItsOwn) { bagIous(GetParam(), rgbd::test::con
 INSTANTIATE_TEST_SUITE_P(Presets, ConvexityBag, ::testing::Values("seg07-drawers", "seg11-chair", "seg10-desk"),
                          rgbd::test::DashlessName());
 
-// seg10's frame 6: the plane with the most inliers after the floor and two walls is the chair back
+// seg10's frame 6: the plane with the most sample inliers after the floor and two walls is the chair back
 // in front (0.09 m^2, under plane_min_area), not the desk top behind it (0.75 m^2). With
 // plane_face_skips 1 (the convexity set-up) the search looks past that face and removes the desk
 // top, parallel to the floor 0.76 m above it; with 0 (the default) it stops at the face.
@@ -97,10 +97,10 @@ TEST(PlaneSearch, LooksPastTheChairBackToTheDeskTop) {
     rgbd::FrameSegmenter segmenter(params);
     segmenter.compute(f.frame);
     const std::vector<rgbd::Plane>& planes = segmenter.segmenter().planes();
-    EXPECT_FALSE(planes.empty());
-    int n = 0;
+    if (planes.empty()) return -1;  // not even the floor
+    int n = 0;  // planes parallel to the first (the floor) and over 0.5 m from it
     for (const rgbd::Plane& p : planes)
-      n += !planes.empty() && p.normal.dot(planes.front().normal) > 0.99f && std::fabs(p.d - planes.front().d) > 0.5f;
+      n += p.normal.dot(planes.front().normal) > 0.99f && std::fabs(p.d - planes.front().d) > 0.5f;
     return n;
   };
   EXPECT_EQ(deskTops(1), 1);

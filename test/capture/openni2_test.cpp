@@ -181,7 +181,7 @@ TEST(OpenNI2Oni, RealtimePlaybackAndLoop) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Real-time playback keeps the recorded pace (33 ms a frame), so it is never faster than the
     // recording; a frame the reader is late for is skipped, which a loaded machine makes happen
-    // (3 of 15 with the 2 cores busy), so the count is bounded above only.
+    // (3 of 17 with the 2 cores busy), so the count is bounded above only.
     EXPECT_GE(seconds, 0.8 * 0.033 * (source.recordedFrames() - 1));
     EXPECT_LE(n, source.recordedFrames());
     EXPECT_GE(n, 1);

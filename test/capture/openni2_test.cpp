@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 

@@ -90,9 +90,9 @@ TEST(PlaneSearch, LooksPastTheChairBackToTheDeskTop) {
   spec.frames = 8;
   const rgbd::synth::SequenceGenerator gen(spec, 1);
   const rgbd::synth::SynthFrame f = gen.render(6);
+  EXPECT_EQ(rgbd::FrameSegmenterParams::fromConfig().segmenter.plane_face_skips, 0) << "the default";
   auto deskTops = [&](int face_skips) {
     auto params = rgbd::FrameSegmenterParams::fromConfig();
-    EXPECT_EQ(params.segmenter.plane_face_skips, 0) << "the default";
     params.segmenter.plane_face_skips = face_skips;
     rgbd::FrameSegmenter segmenter(params);
     segmenter.compute(f.frame);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -307,6 +308,162 @@ TEST(Training, LogisticTemplateNeedsNegatives) {
   }
   o.hog_term = "svm";
   EXPECT_THROW(t::Trainer{o}, std::invalid_argument);
+}
+
+// Cross-fitting by photo: two objects (two textures, "photos" a and b) give the real positives, each
+// photo its own fold. A calibration frame of a's object, tagged a, is scored by the real cluster built
+// from b's positives alone: exactly what a trainer that never saw a gives it, and lower than the
+// model's own templates (which learned a) give the same frame untagged.
+TEST(Training, CrossFittingScoresAPhotoWithoutItsPositives) {
+  namespace dt = rgbd::detector_test;
+  const cv::Mat object_a = dt::texturedImage({72, 96}, 11), object_b = dt::texturedImage({72, 96}, 12);
+  auto scene = [&](const cv::Mat& object, unsigned seed, const cv::Rect& at) {
+    cv::Mat img = dt::smoothBackground({320, 240});
+    cv::Mat pasted;
+    cv::resize(object, pasted, at.size(), 0, 0, cv::INTER_AREA);
+    pasted.copyTo(img(at));
+    return withNoise(img, seed);
+  };
+  auto options = [](int folds) {
+    t::TrainerOptions o;
+    o.clusters = 0;
+    o.real_clusters = 1;
+    o.margin_cells = 0;
+    o.box_scales = {1.0};
+    o.photo_folds = folds;
+    return o;
+  };
+  t::Trainer crossfit(options(2)), without_a(options(0));
+  for (unsigned i = 0; i < 8; ++i) {
+    const cv::Rect at(20 + 6 * i, 30, 56 + 4 * (i % 3), 72 + 4 * (i % 3));
+    const cv::Mat bg = withNoise(dt::smoothBackground({320, 240}), 200 + i);
+    crossfit.addBackground(bg), without_a.addBackground(bg);
+    crossfit.addPositives(scene(object_a, i, at), {at}, true, true, "a");
+    const cv::Mat b = scene(object_b, 100 + i, at);
+    crossfit.addPositives(b, {at}, true, true, "b");
+    without_a.addPositives(b, {at}, true, true, "b");
+  }
+  crossfit.buildTemplates();
+  without_a.buildTemplates();
+  EXPECT_EQ(crossfit.photoFolds(), (std::map<std::string, int>{{"a", 0}, {"b", 1}}));
+  const cv::Rect at(90, 60, 64, 80);
+  const cv::Mat frame = scene(object_a, 50, at);
+  rgbd::Segmentation seg;
+  seg.segments = {segmentAt(1, at)};
+  crossfit.addCalibrationFrame(frame, seg, {at}, true, "s", "a");
+  crossfit.addCalibrationFrame(frame, seg, {at}, true, "s");
+  without_a.addCalibrationFrame(frame, seg, {at}, true, "s");
+  ASSERT_EQ(crossfit.samples().size(), 2u);
+  ASSERT_EQ(without_a.samples().size(), 1u);
+  EXPECT_EQ(crossfit.counts().calib_cross_fitted, 1);
+  EXPECT_NEAR(crossfit.samples()[0].hog, without_a.samples()[0].hog, 1e-9);
+  EXPECT_LT(crossfit.samples()[0].hog, crossfit.samples()[1].hog - 1.0)
+      << "a's own positives should lift its z by more than 1";
+}
+
+// The colour term cross-fitted by photo: a red object (photo a) and a blue one (photo b), each with
+// grey clutter. A frame of a's object takes the colour ratio of b's bag pixels against all other
+// pixels, computed here by hand from the frames' histograms; the model keeps the ratio of all.
+TEST(Training, CrossFittingLeavesAPhotosColourOutOfItsFrames) {
+  namespace dt = rgbd::detector_test;
+  auto tinted = [](unsigned seed, const cv::Scalar& tint) {
+    cv::Mat m = dt::texturedImage({72, 96}, seed) * 0.4;
+    return cv::Mat(m + tint);
+  };
+  const cv::Mat object_a = tinted(11, {140, 20, 20}), object_b = tinted(12, {20, 20, 140});
+  const cv::Mat clutter = tinted(13, {70, 70, 70});
+  const cv::Rect at(30, 40, 72, 96), other(180, 60, 72, 96);
+  auto frame = [&](const cv::Mat& object, unsigned seed) {
+    cv::Mat img = dt::smoothBackground({320, 240});
+    object.copyTo(img(at));
+    clutter.copyTo(img(other));
+    return withNoise(img, seed);
+  };
+  rgbd::Segmentation seg;
+  seg.segments = {segmentAt(1, at), segmentAt(2, other)};
+  seg.labels = cv::Mat::zeros(240, 320, CV_16UC1);
+  seg.labels(at).setTo(1);
+  seg.labels(other).setTo(2);
+  t::TrainerOptions o;
+  o.clusters = 0;
+  o.real_clusters = 1;
+  o.margin_cells = 0;
+  o.box_scales = {1.0};
+  o.photo_folds = 2;
+  t::Trainer trainer(o);
+  trainer.addBackground(withNoise(dt::smoothBackground({320, 240}), 7));
+  trainer.addPositives(frame(object_a, 1), {at}, true, false, "a");
+  trainer.addPositives(frame(object_b, 2), {at}, true, false, "b");
+  trainer.buildTemplates();
+  std::vector<cv::Mat> frames;
+  for (unsigned i = 0; i < 12; ++i) {
+    frames.push_back(frame(i % 2 ? object_b : object_a, 20 + i));
+    trainer.addCalibrationFrame(frames.back(), seg, {at}, true, "scene" + std::to_string(i), i % 2 ? "b" : "a");
+  }
+  trainer.finish({});
+  std::vector<double> bag_b(rgbd::whitened::kColourBins, 0.0), bag_all = bag_b, others = bag_b;
+  for (unsigned i = 0; i < 12; ++i) {
+    const auto h = rgbd::whitened::Scorer::colourHistograms(frames[i], seg);
+    for (int b = 0; b < rgbd::whitened::kColourBins; ++b) {
+      bag_all[b] += h[0][b], others[b] += h[1][b];
+      if (i % 2) bag_b[b] += h[0][b];
+    }
+  }
+  EXPECT_EQ(trainer.model().colour_llr, t::colourLogRatio(bag_all, others));
+  const std::vector<double> llr_without_a = t::colourLogRatio(bag_b, others);
+  const auto h0 = rgbd::whitened::Scorer::colourHistograms(frames[0], seg)[0];
+  double with_b = 0, with_all = 0;
+  int n = 0;
+  for (int b = 0; b < rgbd::whitened::kColourBins; ++b)
+    with_b += h0[b] * llr_without_a[b], with_all += h0[b] * trainer.model().colour_llr[b], n += h0[b];
+  const t::SegmentSample& a_bag = trainer.samples()[0];
+  ASSERT_TRUE(a_bag.positive);
+  EXPECT_NEAR(a_bag.colour, with_b / n, 1e-9);
+  EXPECT_LT(a_bag.colour, with_all / n - 1.0) << "a's own pixels should lift its colour term";
+}
+
+TEST(Training, CrossFittingNeedsEnoughPhotosAndRealClusters) {
+  t::TrainerOptions o;
+  o.clusters = 0;
+  o.real_clusters = 1;
+  o.photo_folds = 21;
+  EXPECT_THROW(t::Trainer{o}, std::invalid_argument);
+  o.photo_folds = 2;
+  o.hog_term = "logistic";
+  EXPECT_THROW(t::Trainer{o}, std::invalid_argument);
+  o.hog_term = "lda";
+  o.real_clusters = 0;
+  EXPECT_THROW(t::Trainer{o}, std::invalid_argument);
+  o.real_clusters = 1;
+  t::Trainer trainer(o);
+  const cv::Mat img = rgbd::detector_test::texturedImage({320, 240}, 3);
+  trainer.addBackground(img);
+  trainer.addPositives(img, {cv::Rect(10, 10, 64, 64)}, true, false, "only-photo");
+  try {
+    trainer.buildTemplates();
+    FAIL() << "2 folds of 1 photo, no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("1 known photos"), std::string::npos) << e.what();
+  }
+}
+
+// composites.csv names the instance of each frame; the photo is the instance without its annotation id.
+TEST(Training, CompositePhotosNameEachFramesPhoto) {
+  rgbd::test::TempDir dir;
+  EXPECT_EQ(t::compositePhotos(dir.str(), 2), (std::vector<std::string>{"", ""}));  // no composites.csv
+  std::ofstream(dir.str() + "/composites.csv")
+      << "timestamp,background_frame,instance,pose\n"
+      << "1.000000,0,cocotiny_000000188417_1171672,standing\n"
+      << "1.033333,1,cocomini_000000192699_1823855,lying\n"
+      << "1.066667,0,-,none\n";
+  EXPECT_EQ(t::compositePhotos(dir.str(), 3),
+            (std::vector<std::string>{"cocotiny_000000188417", "cocomini_000000192699", ""}));
+  try {
+    t::compositePhotos(dir.str(), 4);
+    FAIL() << "3 rows for 4 frames, no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("composites.csv': 3 rows for 4 frames"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ std::vector<c::BackpackCutout> cutOuts(const Config& cfg, std::vector<t::PhotoBo
     cv::cvtColor(bgr(box), cut.rgb, cv::COLOR_BGR2RGB);
     cut.mask = mask(box).clone();
     cuts.push_back(cut);
-    boxes.push_back({fs::absolute(photo).string(), mask_path, box});
+    boxes.push_back({fs::absolute(photo).string(), mask_path, box, {}});  // (no photo tag: teach does not cross-fit)
     std::printf("    %s: %s %dx%d px (%.0f%% of the photo), mask %s\n", stem.c_str(),
                 i < cfg.masks.size() ? "masked" : "cut out by GrabCut", box.width, box.height, 100 * fraction,
                 mask_path.c_str());

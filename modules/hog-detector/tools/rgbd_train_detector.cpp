@@ -110,6 +110,12 @@ void addTemplateOptions(CLI::App& app, Config& c) {
   app.add_option("--real-clusters", o.real_clusters, "Templates from the real positives (k-means clusters; 0 = none)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
+  app.add_option("--photo-folds", o.photo_folds,
+                 "Cross-fit the calibration by photo: a calibration composite is scored by the real clusters rebuilt "
+                 "without the positives of its photo's fold (photos dealt in name order into this many folds), as "
+                 "objects at run time come from photos the templates never saw (0 = off: the model's own templates)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
   app.add_option("--window-cells", o.window_cells, "Canonical window side in 8-px cells")
       ->capture_default_str()
       ->check(CLI::Range(3, 12));

@@ -113,9 +113,25 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
   return n;
 }
 
+std::vector<std::string> compositePhotos(const std::string& folder, size_t frames) {
+  const std::string csv = (std::filesystem::path(folder) / "composites.csv").string();
+  if (!std::filesystem::exists(csv)) return std::vector<std::string>(frames);
+  std::vector<std::string> photos;
+  for (const auto& f : readCsv(csv, 3)) {
+    const std::string& instance = f[2];
+    const size_t cut = instance.rfind('_');
+    photos.push_back(instance == "-" || cut == std::string::npos ? "" : instance.substr(0, cut));
+  }
+  if (photos.size() != frames)
+    throw std::runtime_error("'" + csv + "': " + std::to_string(photos.size()) + " rows for " + std::to_string(frames) +
+                             " frames");
+  return photos;
+}
+
 void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives,
                              FrameSegmenter* negatives) {
   const SequenceFolder seq = SequenceFolder::open(folder);
+  const std::vector<std::string> photos = compositePhotos(folder, seq.size());
   for (size_t i = 0; i < seq.size(); ++i) {
     const RgbdFrame frame = seq.load(i);
     if (negatives && (positives || seq.labels(i).empty()))
@@ -123,7 +139,7 @@ void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool f
     if (seq.labels(i).empty())
       trainer.addBackground(frame.color);
     else if (positives)
-      trainer.addPositives(frame.color, boxesOf(seq.labels(i)), true, flip);
+      trainer.addPositives(frame.color, boxesOf(seq.labels(i)), true, flip, photos[i]);
   }
 }
 
@@ -137,12 +153,13 @@ std::string sceneName(const std::string& folder) {
 
 int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder) {
   const SequenceFolder seq = SequenceFolder::open(folder);
+  const std::vector<std::string> photos = compositePhotos(folder, seq.size());
   for (size_t i = 0; i < seq.size(); ++i) {
     RgbdFrame frame = seq.load(i);
     frame.seq = static_cast<int64_t>(i);
     // Composites of one background made with other seeds are the same scene: the folder's name.
     trainer.addCalibrationFrame(frame.color, segmenter.compute(frame), boxesOf(seq.labels(i)), true,
-                                sceneName(folder));
+                                sceneName(folder), photos[i]);
   }
   return static_cast<int>(seq.size());
 }
@@ -155,6 +172,7 @@ std::vector<PhotoBox> readInstanceBoxes(const std::string& csv, const std::funct
     p.image = r.image;
     p.mask = r.mask;
     p.box = r.box;
+    p.photo = std::filesystem::path(r.image).stem().string();
     out.push_back(p);
   }
   return out;
@@ -182,7 +200,7 @@ int addPhotoPositives(Trainer& trainer, const std::vector<PhotoBox>& photos) {
     cv::Mat rgb;
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
     const cv::Rect box = p.box & cv::Rect(0, 0, rgb.cols, rgb.rows);
-    trainer.addPositives(rgb, {box}, true, true);
+    trainer.addPositives(rgb, {box}, true, true, p.photo);
     cv::Mat mask;
     if (p.mask.empty()) {
       // No mask: the middle of the box (its border is often background).
@@ -193,7 +211,7 @@ int addPhotoPositives(Trainer& trainer, const std::vector<PhotoBox>& photos) {
       mask = cv::imread(p.mask, cv::IMREAD_GRAYSCALE);
       if (mask.size() != rgb.size()) throw std::runtime_error("mask '" + p.mask + "': missing or not the photo's size");
     }
-    trainer.addColourExamples(rgb, mask);
+    trainer.addColourExamples(rgb, mask, p.photo);
     ++n;
   }
   return n;

@@ -43,6 +43,10 @@ Trainer::Trainer(TrainerOptions options)
   if (options_.hog_term != "lda" && options_.hog_term != "logistic")
     throw std::invalid_argument("hog_term must be lda or logistic, got '" + options_.hog_term + "'");
   if (!(options_.hog_ridge > 0)) throw std::invalid_argument("hog_ridge must be > 0");
+  if (options_.photo_folds < 0 || options_.photo_folds > 20)
+    throw std::invalid_argument("photo_folds must be 0..20, got " + std::to_string(options_.photo_folds));
+  if (options_.photo_folds > 0 && (options_.hog_term != "lda" || options_.real_clusters <= 0))
+    throw std::invalid_argument("photo_folds needs the LDA hog term with real clusters (it rebuilds them per fold)");
   model_.window_cells = options_.window_cells;
   model_.margin_cells = options_.margin_cells;
   model_.box_scales = options_.box_scales;
@@ -59,7 +63,8 @@ void Trainer::addBackground(const cv::Mat& color) {
   ++counts_.background_frames;
 }
 
-void Trainer::addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip) {
+void Trainer::addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip,
+                           const std::string& photo) {
   const int blocks = model_.blocksPerSide(), wc = options_.window_cells, mc = options_.margin_cells;
   auto& pool = real ? real_pos_ : generated_pos_;
   auto& aspect = real ? real_aspect_ : generated_aspect_;
@@ -78,6 +83,7 @@ void Trainer::addPositives(const cv::Mat& color, const std::vector<cv::Rect>& bo
       pool.push_back(w::windowVector(grid, mc, mc, blocks));
       aspect.push_back(static_cast<double>(box.width) / box.height);
       light.push_back(box_light);
+      if (real) real_photo_.push_back(photo);
     }
   }
 }
@@ -102,7 +108,7 @@ void Trainer::addNegatives(const cv::Mat& color, const Segmentation& seg, const 
   }
 }
 
-void Trainer::addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) {
+w::Template Trainer::makeTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) const {
   const Eigen::VectorXd wv = llt_.solve(mu_pos - mu_bg_);
   w::Template t;
   t.name = name;
@@ -110,27 +116,36 @@ void Trainer::addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos
   t.offset = static_cast<float>(wv.dot(mu_bg_));
   t.norm = static_cast<float>(std::sqrt(std::max(wv.dot(mu_pos - mu_bg_), 1e-12)));
   t.examples = examples;
-  model_.templates.push_back(std::move(t));
+  return t;
 }
 
-void Trainer::addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind) {
-  const bool real = kind == "real";
+std::vector<w::Template> Trainer::clusteredTemplates(bool real, int clusters,
+                                                     const std::function<bool(size_t)>& keep) const {
+  const auto& pool = real ? real_pos_ : generated_pos_;
   const auto& aspect = real ? real_aspect_ : generated_aspect_;
   const auto& light = real ? real_light_ : generated_light_;
-  if (pool.size() < static_cast<size_t>(clusters))
-    throw std::runtime_error("only " + std::to_string(pool.size()) + " " + kind + " positives for " +
-                             std::to_string(clusters) + " clusters: more frames or fewer clusters");
-  cv::Mat data(static_cast<int>(pool.size()), static_cast<int>(pool[0].size()), CV_32F);
-  for (int r = 0; r < data.rows; ++r) std::copy(pool[r].data(), pool[r].data() + pool[r].size(), data.ptr<float>(r));
+  std::vector<size_t> rows;
+  for (size_t i = 0; i < pool.size(); ++i)
+    if (keep(i)) rows.push_back(i);
+  if (rows.size() < static_cast<size_t>(clusters))
+    throw std::runtime_error("only " + std::to_string(rows.size()) + " " + (real ? "real" : "generated") +
+                             " positives for " + std::to_string(clusters) +
+                             " clusters: more frames or fewer clusters");
+  cv::Mat data(static_cast<int>(rows.size()), static_cast<int>(pool[0].size()), CV_32F);
+  for (int r = 0; r < data.rows; ++r) {
+    const Eigen::VectorXf& v = pool[rows[static_cast<size_t>(r)]];
+    std::copy(v.data(), v.data() + v.size(), data.ptr<float>(r));
+  }
   cv::Mat labels, centres;
   cv::setRNGSeed(12345);  // deterministic k-means++ seeding
   cv::kmeans(data, clusters, labels, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-4), 3,
              cv::KMEANS_PP_CENTERS, centres);
+  std::vector<w::Template> out;
   for (int k = 0; k < clusters; ++k) {
     int n = 0;
     double a = 0, l = 0;
     for (int r = 0; r < data.rows; ++r)
-      if (labels.at<int>(r) == k) ++n, a += aspect[r], l += light[r];
+      if (labels.at<int>(r) == k) ++n, a += aspect[rows[r]], l += light[rows[r]];
     if (n == 0) continue;
     const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXf>(centres.ptr<float>(k), centres.cols).cast<double>();
     char name[96];
@@ -138,8 +153,34 @@ void Trainer::addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, in
       std::snprintf(name, sizeof name, "real-%d: %d boxes, box w/h %.2f, L* %.0f", k, n, a / n, l / n);
     else
       std::snprintf(name, sizeof name, "generated-%d: %d bags, box w/h %.2f, L* %.0f", k, n, a / n, l / n);
-    addTemplate(name, mu, n);
+    out.push_back(makeTemplate(name, mu, n));
   }
+  return out;
+}
+
+// Cross-fitting (photo_folds): per fold, the model's templates with the real clusters (from
+// `first_real_template` on) rebuilt without the fold's photos, and a HOG-only scorer of them.
+void Trainer::buildPhotoFolds(size_t first_real_template) {
+  std::vector<std::string> photos;
+  for (const std::string& p : real_photo_)
+    if (!p.empty()) photos.push_back(p);
+  std::sort(photos.begin(), photos.end());
+  photos.erase(std::unique(photos.begin(), photos.end()), photos.end());
+  if (static_cast<int>(photos.size()) < options_.photo_folds)
+    throw std::runtime_error("photo_folds " + std::to_string(options_.photo_folds) + " but the real positives come from " +
+                             std::to_string(photos.size()) + " known photos (composites.csv, instances.csv)");
+  for (size_t i = 0; i < photos.size(); ++i) photo_fold_[photos[i]] = static_cast<int>(i) % options_.photo_folds;
+  for (int f = 0; f < options_.photo_folds; ++f) {
+    w::Model m = model_;
+    m.templates.resize(first_real_template);
+    for (w::Template& t : clusteredTemplates(true, options_.real_clusters, [&](size_t i) {
+           const auto it = photo_fold_.find(real_photo_[i]);
+           return it == photo_fold_.end() || it->second != f;
+         }))
+      m.templates.push_back(std::move(t));
+    fold_hog_only_.push_back(std::make_unique<w::Scorer>(std::move(m), w::kHogTerm, options_.min_segment_side));
+  }
+  spdlog::info("cross-fitting: {} photos of the real positives in {} folds", photos.size(), options_.photo_folds);
 }
 
 // One template that tells the positives from real clutter: a logistic regression on the window
@@ -203,13 +244,18 @@ void Trainer::buildTemplates() {
                es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), model_.lambda);
   model_.background_mean = background_.mean();
   model_.background_cov0 = background_.gamma(0, 0);
+  size_t first_real = 0;  // the real clusters' first template (photo_folds rebuilds them)
   if (options_.hog_term == "logistic") {
     addLogisticTemplate();
   } else {
-    if (options_.clusters > 0) addClusteredTemplates(generated_pos_, options_.clusters, "generated");
-    for (const auto& [name, v] : photo_templates_) addTemplate(name, v.cast<double>(), 1);
+    auto all = [](size_t) { return true; };
+    if (options_.clusters > 0)
+      for (w::Template& t : clusteredTemplates(false, options_.clusters, all)) model_.templates.push_back(std::move(t));
+    for (const auto& [name, v] : photo_templates_) model_.templates.push_back(makeTemplate(name, v.cast<double>(), 1));
+    first_real = model_.templates.size();
     if (options_.real_clusters > 0 && !real_pos_.empty())
-      addClusteredTemplates(real_pos_, options_.real_clusters, "real");
+      for (w::Template& t : clusteredTemplates(true, options_.real_clusters, all))
+        model_.templates.push_back(std::move(t));
   }
   if (model_.templates.empty()) throw std::runtime_error("no templates: no positives and no photos");
   for (const auto& t : model_.templates) spdlog::info("template {} (norm {:.2f})", t.name, t.norm);
@@ -225,11 +271,12 @@ void Trainer::buildTemplates() {
   hog_only.threshold = 0;
   model_.combiners = {hog_only};
   hog_only_ = std::make_unique<w::Scorer>(model_, w::kHogTerm, options_.min_segment_side);
+  if (options_.photo_folds > 0) buildPhotoFolds(first_real);
   templates_built_ = true;
 }
 
 void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg, const std::vector<cv::Rect>& labels,
-                                  bool real, const std::string& scene) {
+                                  bool real, const std::string& scene, const std::string& photo) {
   if (!templates_built_) throw std::logic_error("addCalibrationFrame() before buildTemplates()");
   const int fi = static_cast<int>(frames_.size());
   int group = static_cast<int>(std::find(scenes_.begin(), scenes_.end(), scene) - scenes_.begin());
@@ -239,7 +286,14 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
   }
   frames_.push_back({!labels.empty(), real, group});
   const auto hists = w::Scorer::colourHistograms(color, seg);
-  for (const w::SegmentScore& s : hog_only_->score(color, seg)) {
+  // Cross-fitting: an object from a known photo is scored without that photo's positives.
+  const w::Scorer* scorer = hog_only_.get();
+  if (const auto it = photo_fold_.find(photo); !photo.empty() && it != photo_fold_.end()) {
+    frames_.back().photo_fold = it->second;
+    scorer = fold_hog_only_[static_cast<size_t>(it->second)].get();
+    ++counts_.calib_cross_fitted;
+  }
+  for (const w::SegmentScore& s : scorer->score(color, seg)) {
     size_t k = 0;
     while (seg.segments[k].id != s.segment_id) ++k;
     const Segment& sg = seg.segments[k];
@@ -259,13 +313,20 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
   }
 }
 
-void Trainer::addColourExamples(const cv::Mat& color, const cv::Mat& mask) {
+void Trainer::addColourExamples(const cv::Mat& color, const cv::Mat& mask, const std::string& photo) {
   cv::Mat lab;
   cv::cvtColor(color, lab, cv::COLOR_RGB2Lab);
+  std::vector<double>* of_photo = nullptr;
+  if (!photo.empty()) {
+    of_photo = &photo_colour_of_[photo];
+    of_photo->resize(w::kColourBins, 0.0);
+  }
   for (int y = 0; y < lab.rows; ++y)
     for (int x = 0; x < lab.cols; ++x)
       if (mask.at<uint8_t>(y, x)) {
-        photo_colour_[w::colourBin(lab.at<cv::Vec3b>(y, x))] += 1.0;
+        const int bin = w::colourBin(lab.at<cv::Vec3b>(y, x));
+        photo_colour_[bin] += 1.0;
+        if (of_photo) (*of_photo)[bin] += 1.0;
         ++counts_.photo_colour_pixels;
       }
 }
@@ -305,13 +366,29 @@ void Trainer::fitTerms() {
     }
   for (int b = 0; b < w::kColourBins; ++b) hp[b] += options_.photo_colour_weight * photo_colour_[b];
   model_.colour_llr = colourLogRatio(hp, hn);
+  // Cross-fitting: per photo fold, the ratio without the fold's bag pixels (its frames' bag
+  // segments and its photos' masks), for the frames of that fold.
+  std::vector<std::vector<double>> fold_llr(static_cast<size_t>(options_.photo_folds));
+  for (int f = 0; f < options_.photo_folds; ++f) {
+    std::vector<double> hp_f = hp;
+    for (const auto& s : samples_)
+      if (s.positive && frames_[s.frame].photo_fold == f)
+        for (int b = 0; b < w::kColourBins; ++b) hp_f[b] -= s.hist[b];
+    for (const auto& [photo, bins] : photo_colour_of_)
+      if (const auto it = photo_fold_.find(photo); it != photo_fold_.end() && it->second == f)
+        for (int b = 0; b < w::kColourBins; ++b) hp_f[b] -= options_.photo_colour_weight * bins[b];
+    for (double& v : hp_f) v = std::max(v, 0.0);  // (rounding of the weighted sums)
+    fold_llr[static_cast<size_t>(f)] = colourLogRatio(hp_f, hn);
+  }
   for (auto& s : samples_) {
     s.shape = 0;
     for (int k = 0; k < 4; ++k) s.shape += model_.shape[k](s.shape_features[k]);
+    const int fold = frames_[s.frame].photo_fold;
+    const std::vector<double>& llr = fold >= 0 ? fold_llr[static_cast<size_t>(fold)] : model_.colour_llr;
     double sum = 0;
     int n = 0;
     for (int b = 0; b < w::kColourBins; ++b) {
-      sum += s.hist[b] * model_.colour_llr[b];
+      sum += s.hist[b] * llr[b];
       n += s.hist[b];
     }
     s.colour = n > 0 ? sum / n : 0;
@@ -426,6 +503,11 @@ w::Model Trainer::finish(nlohmann::json record) {
   record["calib_bag_segments"] = counts_.bag_segments;
   record["calib_other_segments"] = counts_.other_segments;
   record["subsets"] = subsets;
+  if (options_.photo_folds > 0) {
+    record["photo_folds"] = options_.photo_folds;
+    record["calib_cross_fitted_frames"] = counts_.calib_cross_fitted;
+    spdlog::info("cross-fitting: {} calibration frames scored without their photo", counts_.calib_cross_fitted);
+  }
   if (counts_.real_positives > 0 || counts_.calib_real_frames > 0 || counts_.photo_colour_pixels > 0) {
     record["real_positives"] = counts_.real_positives;
     record["real_clusters"] = options_.real_clusters;

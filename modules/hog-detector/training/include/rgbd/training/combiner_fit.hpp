@@ -30,6 +30,7 @@ struct FrameInfo {
   bool labelled = false;
   bool real = false;  ///< a real (or composite) frame, not a generated one
   int group = 0;      ///< frames of one scene share a group (held-out folds keep a group together)
+  int photo_fold = -1;  ///< Trainer's photo_folds: the fold of the frame's photo (-1 = none)
 };
 
 /// How a threshold is chosen over the frames' best hypotheses.

@@ -34,19 +34,28 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
 /// order (e.g. rgbd-composite's output). Throws std::runtime_error when it is neither.
 std::vector<std::string> expandSequenceFolders(const std::string& path);
 
+/// Per frame of a sequence folder, the photo its object was cut from: the instance of
+/// rgbd-composite's composites.csv without its annotation id ("cocomini_000000107438_1824141" ->
+/// "cocomini_000000107438"); "" for a bare frame. No composites.csv: `frames` empty names. Throws
+/// std::runtime_error naming the file when it has another number of rows than `frames`.
+std::vector<std::string> compositePhotos(const std::string& folder, size_t frames);
+
 /// First pass over a sequence folder: frames without a label feed the background statistics
-/// (real backgrounds), labelled boxes are real positives (mirrored too when `flip`) when `positives`.
+/// (real backgrounds), labelled boxes are real positives (mirrored too when `flip`) when `positives`,
+/// tagged with their photo (compositePhotos).
 /// With `negatives` (hog term "logistic"), every frame is also segmented as the pipeline does and
 /// its segments that are not the object become negative windows (Trainer::addNegatives).
 void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool flip, bool positives = true,
                              FrameSegmenter* negatives = nullptr);
-/// Second pass over a sequence folder (real frames). Returns the frames added.
+/// Second pass over a sequence folder (real frames), each tagged with its photo (compositePhotos).
+/// Returns the frames added.
 int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder);
 
 /// An object in a photo: its box and, when there is one, its mask (255 = the object).
 struct PhotoBox {
   std::string image, mask;  ///< absolute paths ("" = no mask)
   cv::Rect box;             ///< pixels of the image; max corner exclusive
+  std::string photo;        ///< the photo as composites name it (instances.csv: the image's stem; "" = none)
 };
 /// backpacks/instances.csv (image,mask,x_min,y_min,x_max,y_max,...; paths relative to its folder),
 /// the rows whose image passes `keep` (the file name of the image, e.g. "cocomini_000000215657.jpg").

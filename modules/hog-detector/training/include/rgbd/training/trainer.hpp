@@ -9,15 +9,18 @@
 //                one template learned against the windows of real segments that are not the
 //                object (addNegatives): real clutter, not the average background window;
 //   second pass: calibration frames, segmented as the pipeline does, labelled by their boxes,
-//                give every segment's HOG term, shape features and colour histogram;
+//                give every segment's HOG term, shape features and colour histogram; with
+//                photo_folds, a frame whose object comes from a real photo is scored by templates
+//                built without that photo's positives (cross-fitting);
 //   third pass:  the shape and colour terms, then one combiner and threshold per subset of
 //                terms, chosen on each frame's best hypothesis (what Table 1 scores).
 // Deterministic: the same calls in the same order give the same model.
 #include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <memory>
+#include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,6 +62,14 @@ struct TrainerOptions {
   /// its threshold on held-out predictions by scene).
   std::string combiner = "logistic";
   ForestFitOptions forest;
+  /// > 0 (LDA only): the calibration's HOG and colour terms are cross-fitted by photo. The photos of
+  /// the tagged real positives are dealt, in name order, into this many folds; a calibration frame
+  /// whose object comes from a photo of fold f is scored by the model's templates with the real
+  /// clusters rebuilt without fold f's positives, and by a colour ratio without fold f's bag pixels
+  /// (its photos' masks and its frames' bag segments). At run time every object is from a photo the templates never saw,
+  /// and the calibration's own photos score higher than those (the threshold comes out too high:
+  /// docs/RESULTS.md, session 17). 0 = every frame is scored by the model's own templates.
+  int photo_folds = 0;
 };
 
 /// Counts of what the trainer has seen (they go into the model's `training` record).
@@ -68,6 +79,7 @@ struct TrainerCounts {
   int calib_frames = 0, calib_bagless = 0, calib_real_frames = 0, calib_real_bagless = 0;
   int bag_segments = 0, other_segments = 0;
   int64_t photo_colour_pixels = 0;
+  int calib_cross_fitted = 0;  ///< photo_folds: calibration frames scored without their photo's positives
 };
 
 class Trainer {
@@ -79,8 +91,10 @@ class Trainer {
   /// Background statistics of a whole frame (RGB) and of its half-size copy (larger objects).
   void addBackground(const cv::Mat& color);
   /// Positive windows of labelled boxes of a frame (RGB); boxes thinner than min_label_side are skipped.
-  /// `flip`: also the mirrored window of each box.
-  void addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip = false);
+  /// `flip`: also the mirrored window of each box. `photo`: the real photo the object was cut from
+  /// ("" = none known), for photo_folds.
+  void addPositives(const cv::Mat& color, const std::vector<cv::Rect>& boxes, bool real, bool flip = false,
+                    const std::string& photo = {});
   /// One template from a photo (the whole image is the object), after the clustered ones.
   void addPhotoTemplate(const Prototype& photo, const std::string& name);
   /// Negative windows (hog_term "logistic"): the box of every segment of a real frame that is not
@@ -94,11 +108,12 @@ class Trainer {
 
   // ---- second pass; needs buildTemplates()
   /// `scene`: frames of one scene (a sequence folder, a generated room) share it, so that the
-  /// forest's held-out folds keep them together; empty = a scene of its own.
+  /// forest's held-out folds keep them together; empty = a scene of its own. `photo`: the real photo
+  /// of the frame's object ("" = none known); with photo_folds, the frame is scored without it.
   void addCalibrationFrame(const cv::Mat& color, const Segmentation& segmentation, const std::vector<cv::Rect>& labels,
-                           bool real, const std::string& scene = {});
-  /// Pixels of a photo's object (mask != 0) as extra bag colour (RGB image).
-  void addColourExamples(const cv::Mat& color, const cv::Mat& mask);
+                           bool real, const std::string& scene = {}, const std::string& photo = {});
+  /// Pixels of a photo's object (mask != 0) as extra bag colour (RGB image); `photo` as for addPositives.
+  void addColourExamples(const cv::Mat& color, const cv::Mat& mask, const std::string& photo = {});
 
   /// Every calibration segment's raw terms as CSV (frame, labels, z, shape features, window, the
   /// colour-bin counts); throws std::runtime_error naming the file when it cannot write.
@@ -112,6 +127,10 @@ class Trainer {
   const whitened::Model& model() const { return model_; }
   /// Calibration frames added so far.
   int calibrationFrames() const { return static_cast<int>(frames_.size()); }
+  /// Calibration segments scored so far (their terms are filled in by finish()).
+  const std::vector<SegmentSample>& samples() const { return samples_; }
+  /// photo_folds: the fold of each photo of the real positives (after buildTemplates()).
+  const std::map<std::string, int>& photoFolds() const { return photo_fold_; }
 
  private:
   void fitTerms();
@@ -119,8 +138,10 @@ class Trainer {
   whitened::Combiner fitCombiner(int terms, nlohmann::json& subsets) const;
   /// The combiner with its threshold and calibration figures (also logged and added to `subsets`).
   whitened::Combiner withThreshold(whitened::Combiner cb, const ThresholdChoice& best, nlohmann::json& subsets) const;
-  void addTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples);
-  void addClusteredTemplates(const std::vector<Eigen::VectorXf>& pool, int clusters, const std::string& kind);
+  whitened::Template makeTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) const;
+  /// k-means templates of the positives of `pool` whose index passes `keep`.
+  std::vector<whitened::Template> clusteredTemplates(bool real, int clusters, const std::function<bool(size_t)>& keep) const;
+  void buildPhotoFolds(size_t first_real_template);
   void addLogisticTemplate();
 
   TrainerOptions options_;
@@ -130,6 +151,7 @@ class Trainer {
   // first pass
   std::vector<Eigen::VectorXf> generated_pos_, real_pos_;
   std::vector<double> generated_aspect_, generated_light_, real_aspect_, real_light_;
+  std::vector<std::string> real_photo_;  ///< per real positive: its photo ("" = none known)
   std::vector<std::pair<std::string, Eigen::VectorXf>> photo_templates_;
   std::vector<Eigen::VectorXf> negative_windows_;
   // templates
@@ -137,11 +159,14 @@ class Trainer {
   Eigen::VectorXd mu_bg_;
   bool templates_built_ = false;
   std::unique_ptr<whitened::Scorer> hog_only_;  ///< the second pass scores segments by the HOG term alone
+  std::map<std::string, int> photo_fold_;       ///< photo_folds: photo -> fold
+  std::vector<std::unique_ptr<whitened::Scorer>> fold_hog_only_;  ///< photo_folds: per fold, without its photos
   // second pass
   std::vector<SegmentSample> samples_;
   std::vector<FrameInfo> frames_;
   std::vector<std::string> scenes_;  ///< FrameInfo::group indexes this
   std::vector<double> photo_colour_;
+  std::map<std::string, std::vector<double>> photo_colour_of_;  ///< photo_folds: per photo, its part of photo_colour_
   TrainerCounts counts_;
 };
 

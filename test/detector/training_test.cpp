@@ -1,6 +1,7 @@
 // The training library's pieces on data where the answer is known by hand.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -361,10 +362,11 @@ TEST(Training, CrossFittingScoresAPhotoWithoutItsPositives) {
       << "a's own positives should lift its z by more than 1";
 }
 
-// The colour term cross-fitted by photo: a red object (photo a) and a blue one (photo b), each with
-// grey clutter. A frame of a's object takes the colour ratio of b's bag pixels against all other
-// pixels, computed here by hand from the frames' histograms; the model keeps the ratio of all.
-TEST(Training, CrossFittingLeavesAPhotosColourOutOfItsFrames) {
+// The shape and colour terms cross-fitted by photo: a large red object (photo a) and a small blue one
+// (photo b), each with grey clutter of about a's size. A frame of a's object takes the shape ratios of b's bag
+// segments and the colour ratio of b's bag pixels, against all other segments (computed here by
+// hand from the frames' segments and histograms); the model keeps the ratios of all.
+TEST(Training, CrossFittingLeavesAPhotosShapeAndColourOutOfItsFrames) {
   namespace dt = rgbd::detector_test;
   auto tinted = [](unsigned seed, const cv::Scalar& tint) {
     cv::Mat m = dt::texturedImage({72, 96}, seed) * 0.4;
@@ -379,11 +381,19 @@ TEST(Training, CrossFittingLeavesAPhotosColourOutOfItsFrames) {
     clutter.copyTo(img(other));
     return withNoise(img, seed);
   };
-  rgbd::Segmentation seg;
-  seg.segments = {segmentAt(1, at), segmentAt(2, other)};
-  seg.labels = cv::Mat::zeros(240, 320, CV_16UC1);
-  seg.labels(at).setTo(1);
-  seg.labels(other).setTo(2);
+  // Per frame: the object's extent (a: ~0.5 m, b: ~0.3 m) and the clutter's (~0.45 m: without a's
+  // bags, a's look more like it than like b's).
+  auto segmentation = [&](unsigned i) {
+    rgbd::Segmentation seg;
+    seg.segments = {segmentAt(1, at), segmentAt(2, other)};
+    const float e = 0.01f * static_cast<float>(i);
+    seg.segments[0].extent = i % 2 ? Eigen::Vector3f(0.3f + e, 0.2f, 0.1f) : Eigen::Vector3f(0.5f + e, 0.35f, 0.2f);
+    seg.segments[1].extent = Eigen::Vector3f(0.45f + e, 0.3f, 0.16f);
+    seg.labels = cv::Mat::zeros(240, 320, CV_16UC1);
+    seg.labels(at).setTo(1);
+    seg.labels(other).setTo(2);
+    return seg;
+  };
   t::TrainerOptions o;
   o.clusters = 0;
   o.real_clusters = 1;
@@ -398,26 +408,46 @@ TEST(Training, CrossFittingLeavesAPhotosColourOutOfItsFrames) {
   std::vector<cv::Mat> frames;
   for (unsigned i = 0; i < 12; ++i) {
     frames.push_back(frame(i % 2 ? object_b : object_a, 20 + i));
-    trainer.addCalibrationFrame(frames.back(), seg, {at}, true, "scene" + std::to_string(i), i % 2 ? "b" : "a");
+    trainer.addCalibrationFrame(frames.back(), segmentation(i), {at}, true, "scene" + std::to_string(i),
+                                i % 2 ? "b" : "a");
   }
   trainer.finish({});
-  std::vector<double> bag_b(rgbd::whitened::kColourBins, 0.0), bag_all = bag_b, others = bag_b;
+  namespace w = rgbd::whitened;
+  std::vector<double> bag_b(w::kColourBins, 0.0), bag_all = bag_b, others = bag_b;
+  std::array<std::vector<double>, 4> shape_b, shape_all, shape_others;
   for (unsigned i = 0; i < 12; ++i) {
-    const auto h = rgbd::whitened::Scorer::colourHistograms(frames[i], seg);
-    for (int b = 0; b < rgbd::whitened::kColourBins; ++b) {
+    const rgbd::Segmentation seg = segmentation(i);
+    const auto h = w::Scorer::colourHistograms(frames[i], seg);
+    for (int b = 0; b < w::kColourBins; ++b) {
       bag_all[b] += h[0][b], others[b] += h[1][b];
       if (i % 2) bag_b[b] += h[0][b];
     }
+    const auto bag = w::shapeFeatures(seg.segments[0]), clutter = w::shapeFeatures(seg.segments[1]);
+    for (int k = 0; k < 4; ++k) {
+      shape_all[k].push_back(bag[k]), shape_others[k].push_back(clutter[k]);
+      if (i % 2) shape_b[k].push_back(bag[k]);
+    }
+  }
+  // Shape: frame 0's bag under b's ratios, and under the model's (all bags').
+  const auto f0 = w::shapeFeatures(segmentation(0).segments[0]);
+  double shape_without_a = 0, shape_with_all = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::string name = w::kShapeFeatureNames[k];
+    EXPECT_EQ(trainer.model().shape[k](f0[k]), t::fitRatio(name, shape_all[k], shape_others[k])(f0[k])) << name;
+    shape_without_a += t::fitRatio(name, shape_b[k], shape_others[k])(f0[k]);
+    shape_with_all += trainer.model().shape[k](f0[k]);
   }
   EXPECT_EQ(trainer.model().colour_llr, t::colourLogRatio(bag_all, others));
   const std::vector<double> llr_without_a = t::colourLogRatio(bag_b, others);
-  const auto h0 = rgbd::whitened::Scorer::colourHistograms(frames[0], seg)[0];
+  const auto h0 = w::Scorer::colourHistograms(frames[0], segmentation(0))[0];
   double with_b = 0, with_all = 0;
   int n = 0;
   for (int b = 0; b < rgbd::whitened::kColourBins; ++b)
     with_b += h0[b] * llr_without_a[b], with_all += h0[b] * trainer.model().colour_llr[b], n += h0[b];
   const t::SegmentSample& a_bag = trainer.samples()[0];
   ASSERT_TRUE(a_bag.positive);
+  EXPECT_NEAR(a_bag.shape, shape_without_a, 1e-9);
+  EXPECT_LT(a_bag.shape, shape_with_all - 1.0) << "a's own segments should lift its shape term";
   EXPECT_NEAR(a_bag.colour, with_b / n, 1e-9);
   EXPECT_LT(a_bag.colour, with_all / n - 1.0) << "a's own pixels should lift its colour term";
 }

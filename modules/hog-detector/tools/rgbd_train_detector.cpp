@@ -111,9 +111,9 @@ void addTemplateOptions(CLI::App& app, Config& c) {
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
   app.add_option("--photo-folds", o.photo_folds,
-                 "Cross-fit the calibration by photo: a calibration composite is scored by the real clusters rebuilt "
-                 "without the positives of its photo's fold (photos dealt in name order into this many folds), as "
-                 "objects at run time come from photos the templates never saw (0 = off: the model's own templates)")
+                 "Cross-fit the calibration by photo: a calibration composite is scored by the real clusters and the "
+                 "shape and colour ratios rebuilt without its photo's fold (photos dealt in name order into this many "
+                 "folds), as objects at run time come from photos the model never saw (0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(0, 20));
   app.add_option("--window-cells", o.window_cells, "Canonical window side in 8-px cells")

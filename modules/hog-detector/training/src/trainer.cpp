@@ -348,15 +348,20 @@ void Trainer::writeSamples(const std::string& path) const {
 }
 
 void Trainer::fitTerms() {
-  // Shape: Gaussian ratios per feature.
-  for (int k = 0; k < 4; ++k) {
-    std::vector<double> p, n;
-    for (const auto& s : samples_) {
-      if (s.positive) p.push_back(s.shape_features[k]);
-      if (s.negative) n.push_back(s.shape_features[k]);
+  // Shape: Gaussian ratios per feature, from the bag segments not of photo fold `left_out` (-1: all).
+  auto shapeRatios = [&](int left_out) {
+    std::vector<w::GaussianRatio> ratios;
+    for (int k = 0; k < 4; ++k) {
+      std::vector<double> p, n;
+      for (const auto& s : samples_) {
+        if (s.positive && (left_out < 0 || frames_[s.frame].photo_fold != left_out)) p.push_back(s.shape_features[k]);
+        if (s.negative) n.push_back(s.shape_features[k]);
+      }
+      ratios.push_back(fitRatio(w::kShapeFeatureNames[k], p, n));
     }
-    model_.shape[k] = fitRatio(w::kShapeFeatureNames[k], p, n);
-  }
+    return ratios;
+  };
+  model_.shape = shapeRatios(-1);
   // Colour: bin frequencies of bag and other segment pixels, and of the photos' object pixels.
   std::vector<double> hp(w::kColourBins, 0.0), hn(w::kColourBins, 0.0);
   for (const auto& s : samples_)
@@ -366,10 +371,13 @@ void Trainer::fitTerms() {
     }
   for (int b = 0; b < w::kColourBins; ++b) hp[b] += options_.photo_colour_weight * photo_colour_[b];
   model_.colour_llr = colourLogRatio(hp, hn);
-  // Cross-fitting: per photo fold, the ratio without the fold's bag pixels (its frames' bag
-  // segments and its photos' masks), for the frames of that fold.
+  // Cross-fitting: per photo fold, the shape ratios without the fold's bag segments and the colour
+  // ratio without the fold's bag pixels (its frames' bag segments and its photos' masks), for the
+  // frames of that fold.
+  std::vector<std::vector<w::GaussianRatio>> fold_shape;
   std::vector<std::vector<double>> fold_llr(static_cast<size_t>(options_.photo_folds));
   for (int f = 0; f < options_.photo_folds; ++f) {
+    fold_shape.push_back(shapeRatios(f));
     std::vector<double> hp_f = hp;
     for (const auto& s : samples_)
       if (s.positive && frames_[s.frame].photo_fold == f)
@@ -381,9 +389,10 @@ void Trainer::fitTerms() {
     fold_llr[static_cast<size_t>(f)] = colourLogRatio(hp_f, hn);
   }
   for (auto& s : samples_) {
-    s.shape = 0;
-    for (int k = 0; k < 4; ++k) s.shape += model_.shape[k](s.shape_features[k]);
     const int fold = frames_[s.frame].photo_fold;
+    const std::vector<w::GaussianRatio>& shape = fold >= 0 ? fold_shape[static_cast<size_t>(fold)] : model_.shape;
+    s.shape = 0;
+    for (int k = 0; k < 4; ++k) s.shape += shape[k](s.shape_features[k]);
     const std::vector<double>& llr = fold >= 0 ? fold_llr[static_cast<size_t>(fold)] : model_.colour_llr;
     double sum = 0;
     int n = 0;

@@ -11,7 +11,8 @@
 //   second pass: calibration frames, segmented as the pipeline does, labelled by their boxes,
 //                give every segment's HOG term, shape features and colour histogram; with
 //                photo_folds, a frame whose object comes from a real photo is scored by templates
-//                built without that photo's positives (cross-fitting);
+//                built without that photo's positives (cross-fitting; the shape and colour
+//                ratios likewise in the third pass);
 //   third pass:  the shape and colour terms, then one combiner and threshold per subset of
 //                terms, chosen on each frame's best hypothesis (what Table 1 scores).
 // Deterministic: the same calls in the same order give the same model.
@@ -62,11 +63,11 @@ struct TrainerOptions {
   /// its threshold on held-out predictions by scene).
   std::string combiner = "logistic";
   ForestFitOptions forest;
-  /// > 0 (LDA only): the calibration's HOG and colour terms are cross-fitted by photo. The photos of
-  /// the tagged real positives are dealt, in name order, into this many folds; a calibration frame
-  /// whose object comes from a photo of fold f is scored by the model's templates with the real
-  /// clusters rebuilt without fold f's positives, and by a colour ratio without fold f's bag pixels
-  /// (its photos' masks and its frames' bag segments). At run time every object is from a photo the templates never saw,
+  /// > 0 (LDA only): the calibration's terms are cross-fitted by photo. The photos of the tagged real
+  /// positives are dealt, in name order, into this many folds; a calibration frame whose object comes
+  /// from a photo of fold f is scored by the model's templates with the real clusters rebuilt without
+  /// fold f's positives, by shape ratios without fold f's bag segments, and by a colour ratio without
+  /// fold f's bag pixels (its photos' masks and its frames' bag segments). At run time every object is from a photo the templates never saw,
   /// and the calibration's own photos score higher than those (the threshold comes out too high:
   /// docs/RESULTS.md, session 17). 0 = every frame is scored by the model's own templates.
   int photo_folds = 0;

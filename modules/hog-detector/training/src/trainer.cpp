@@ -167,8 +167,9 @@ void Trainer::buildPhotoFolds(size_t first_real_template) {
   std::sort(photos.begin(), photos.end());
   photos.erase(std::unique(photos.begin(), photos.end()), photos.end());
   if (static_cast<int>(photos.size()) < options_.photo_folds)
-    throw std::runtime_error("photo_folds " + std::to_string(options_.photo_folds) + " but the real positives come from " +
-                             std::to_string(photos.size()) + " known photos (composites.csv, instances.csv)");
+    throw std::runtime_error("photo_folds " + std::to_string(options_.photo_folds) +
+                             " but the real positives come from " + std::to_string(photos.size()) +
+                             " known photos (composites.csv, instances.csv)");
   for (size_t i = 0; i < photos.size(); ++i) photo_fold_[photos[i]] = static_cast<int>(i) % options_.photo_folds;
   for (int f = 0; f < options_.photo_folds; ++f) {
     w::Model m = model_;

@@ -67,9 +67,9 @@ struct TrainerOptions {
   /// positives are dealt, in name order, into this many folds; a calibration frame whose object comes
   /// from a photo of fold f is scored by the model's templates with the real clusters rebuilt without
   /// fold f's positives, by shape ratios without fold f's bag segments, and by a colour ratio without
-  /// fold f's bag pixels (its photos' masks and its frames' bag segments). At run time every object is from a photo the templates never saw,
-  /// and the calibration's own photos score higher than those (the threshold comes out too high:
-  /// docs/RESULTS.md, session 17). 0 = every frame is scored by the model's own templates.
+  /// fold f's bag pixels (its photos' masks and its frames' bag segments). At run time every object
+  /// is from a photo the model never saw, and the calibration's own photos score higher than those
+  /// (the threshold comes out too high: docs/RESULTS.md, session 17). 0 = off: the model's own terms.
   int photo_folds = 0;
 };
 
@@ -140,8 +140,9 @@ class Trainer {
   /// The combiner with its threshold and calibration figures (also logged and added to `subsets`).
   whitened::Combiner withThreshold(whitened::Combiner cb, const ThresholdChoice& best, nlohmann::json& subsets) const;
   whitened::Template makeTemplate(const std::string& name, const Eigen::VectorXd& mu_pos, int examples) const;
-  /// k-means templates of the positives of `pool` whose index passes `keep`.
-  std::vector<whitened::Template> clusteredTemplates(bool real, int clusters, const std::function<bool(size_t)>& keep) const;
+  /// k-means templates of the real (or generated) positives whose index passes `keep`.
+  std::vector<whitened::Template> clusteredTemplates(bool real, int clusters,
+                                                     const std::function<bool(size_t)>& keep) const;
   void buildPhotoFolds(size_t first_real_template);
   void addLogisticTemplate();
 

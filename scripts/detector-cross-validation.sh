@@ -6,6 +6,8 @@
 # Per fold: rgbd-composite seeds 11 (templates) and CALIB_SEEDS (calibration) on the fold's
 # fitting side, seed 1 on its held-out side; rgbd-train-detector with the given options; then
 # its --evaluate on the held-out side. Prints the pooled found / false-positive figures.
+# HELDOUT_SEEDS (default "1"): more held-out composite seeds give more frames with a bag (pooled
+# on a second line); their bare frames repeat seed 1's, so false positives are counted on seed 1.
 # Usage: scripts/detector-cross-validation.sh OUT_DIR "21 22" [rgbd-train-detector options...]
 # e.g.   scripts/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
 # Needs a build (build/bin) and the shared data; ~2 min a fold on 2 cores.
@@ -13,9 +15,11 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${RGBD_BUILD_DIR:-$here/build}/bin
-[[ $# -ge 2 ]] || { sed -n '2,12p' "$0"; exit 2; }
+[[ $# -ge 2 ]] || { sed -n '2,14p' "$0"; exit 2; }
 out=$1 seeds=$2
 shift 2
+heldout_seeds=${HELDOUT_SEEDS:-1}
+[[ " $heldout_seeds " == *" 1 "* ]] || { echo "detector-cross-validation: HELDOUT_SEEDS must include 1" >&2; exit 2; }
 data=${RGBD_DATA_DIR:-$here/../shared/data}
 [[ -f $data/backpacks/instances.csv ]] || { echo "detector-cross-validation: no real data in $data" >&2; exit 1; }
 segmenter_config=${RGBD_SEGMENTER_CONFIG:-$here/config/segmenter.yaml}
@@ -67,7 +71,19 @@ for k in 0 1 2 3 4; do
     --real-frame-weight 3 $cfg "$@" > $f.log 2>&1
   "$bin/rgbd-train-detector" --evaluate $f.json $cfg $f-heldout/* > $f.eval 2>&1
   grep '^| all' $f.eval | sed "s/^/fold $k /"
+  for s in $heldout_seeds; do
+    [[ $s == 1 ]] && continue
+    composite $f-heldout-$s --split unseen --config $f.yaml --seed $s
+    "$bin/rgbd-train-detector" --evaluate $f.json $cfg $f-heldout-$s/* > $f-s$s.eval 2>&1
+  done
 done
 # The sequence rows: not the header, the rule or "all" (a name may hold "all": milk_cartoon_all_...).
-cat "$out"/fold?.eval | awk -F'|' '$2 !~ /^ (all|sequence) $/ && $2 !~ /---/ && NF > 5 { l += $3; f += $3 * $4; b += $5; fp += $5 * $6 }
+rows='$2 !~ /^ (all|sequence) $/ && $2 !~ /---/ && NF > 5'
+cat "$out"/fold?.eval | awk -F'|' "$rows"' { l += $3; f += $3 * $4; b += $5; fp += $5 * $6 }
   END { printf "pooled: found %.3f of %d frames with a backpack, %.3f false positives per frame without (%d)\n", f / l, l, fp / b, b }'
+if [[ $heldout_seeds != 1 ]]; then
+  evals=("$out"/fold?.eval)
+  for s in $heldout_seeds; do [[ $s == 1 ]] || evals+=("$out"/fold?-s$s.eval); done
+  cat "${evals[@]}" | awk -F'|' -v seeds="$heldout_seeds" "$rows"' { l += $3; f += $3 * $4 }
+    END { printf "pooled over held-out seeds %s: found %.3f of %d frames with a backpack\n", seeds, f / l, l }'
+fi

@@ -52,7 +52,6 @@ Trainer::Trainer(TrainerOptions options)
   model_.box_scales = options_.box_scales;
   model_.blur_sigma = options_.blur_sigma;
   model_.min_segment_points = options_.min_segment_points;
-  photo_colour_.assign(w::kColourBins, 0.0);
 }
 
 void Trainer::addBackground(const cv::Mat& color) {
@@ -317,17 +316,12 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
 void Trainer::addColourExamples(const cv::Mat& color, const cv::Mat& mask, const std::string& photo) {
   cv::Mat lab;
   cv::cvtColor(color, lab, cv::COLOR_RGB2Lab);
-  std::vector<double>* of_photo = nullptr;
-  if (!photo.empty()) {
-    of_photo = &photo_colour_of_[photo];
-    of_photo->resize(w::kColourBins, 0.0);
-  }
+  std::vector<double>& bins = photo_colour_of_[photo];
+  bins.resize(w::kColourBins, 0.0);
   for (int y = 0; y < lab.rows; ++y)
     for (int x = 0; x < lab.cols; ++x)
       if (mask.at<uint8_t>(y, x)) {
-        const int bin = w::colourBin(lab.at<cv::Vec3b>(y, x));
-        photo_colour_[bin] += 1.0;
-        if (of_photo) (*of_photo)[bin] += 1.0;
+        bins[w::colourBin(lab.at<cv::Vec3b>(y, x))] += 1.0;
         ++counts_.photo_colour_pixels;
       }
 }
@@ -349,45 +343,47 @@ void Trainer::writeSamples(const std::string& path) const {
 }
 
 void Trainer::fitTerms() {
-  // Shape: Gaussian ratios per feature, from the bag segments not of photo fold `left_out` (-1: all).
+  // A sample counts as a bag for the ratios left without photo fold `left_out` (-1: none left out).
+  auto bagFor = [&](const SegmentSample& s, int left_out) {
+    return s.positive && (left_out < 0 || frames_[s.frame].photo_fold != left_out);
+  };
+  // Shape: Gaussian ratios per feature.
   auto shapeRatios = [&](int left_out) {
     std::vector<w::GaussianRatio> ratios;
     for (int k = 0; k < 4; ++k) {
       std::vector<double> p, n;
       for (const auto& s : samples_) {
-        if (s.positive && (left_out < 0 || frames_[s.frame].photo_fold != left_out)) p.push_back(s.shape_features[k]);
+        if (bagFor(s, left_out)) p.push_back(s.shape_features[k]);
         if (s.negative) n.push_back(s.shape_features[k]);
       }
       ratios.push_back(fitRatio(w::kShapeFeatureNames[k], p, n));
     }
     return ratios;
   };
-  model_.shape = shapeRatios(-1);
   // Colour: bin frequencies of bag and other segment pixels, and of the photos' object pixels.
-  std::vector<double> hp(w::kColourBins, 0.0), hn(w::kColourBins, 0.0);
-  for (const auto& s : samples_)
-    for (int b = 0; b < w::kColourBins; ++b) {
-      if (s.positive) hp[b] += s.hist[b];
-      if (s.negative) hn[b] += s.hist[b];
+  auto colourRatio = [&](int left_out) {
+    std::vector<double> hp(w::kColourBins, 0.0), hn(w::kColourBins, 0.0), photo(w::kColourBins, 0.0);
+    for (const auto& s : samples_)
+      for (int b = 0; b < w::kColourBins; ++b) {
+        if (bagFor(s, left_out)) hp[b] += s.hist[b];
+        if (s.negative) hn[b] += s.hist[b];
+      }
+    for (const auto& [name, bins] : photo_colour_of_) {
+      const auto it = photo_fold_.find(name);
+      if (left_out >= 0 && it != photo_fold_.end() && it->second == left_out) continue;
+      for (int b = 0; b < w::kColourBins; ++b) photo[b] += bins[b];  // (whole pixel counts: exact)
     }
-  for (int b = 0; b < w::kColourBins; ++b) hp[b] += options_.photo_colour_weight * photo_colour_[b];
-  model_.colour_llr = colourLogRatio(hp, hn);
-  // Cross-fitting: per photo fold, the shape ratios without the fold's bag segments and the colour
-  // ratio without the fold's bag pixels (its frames' bag segments and its photos' masks), for the
-  // frames of that fold.
+    for (int b = 0; b < w::kColourBins; ++b) hp[b] += options_.photo_colour_weight * photo[b];
+    return colourLogRatio(hp, hn);
+  };
+  model_.shape = shapeRatios(-1);
+  model_.colour_llr = colourRatio(-1);
+  // Cross-fitting: the frames of photo fold f take the ratios fitted without that fold.
   std::vector<std::vector<w::GaussianRatio>> fold_shape;
-  std::vector<std::vector<double>> fold_llr(static_cast<size_t>(options_.photo_folds));
+  std::vector<std::vector<double>> fold_llr;
   for (int f = 0; f < options_.photo_folds; ++f) {
     fold_shape.push_back(shapeRatios(f));
-    std::vector<double> hp_f = hp;
-    for (const auto& s : samples_)
-      if (s.positive && frames_[s.frame].photo_fold == f)
-        for (int b = 0; b < w::kColourBins; ++b) hp_f[b] -= s.hist[b];
-    for (const auto& [photo, bins] : photo_colour_of_)
-      if (const auto it = photo_fold_.find(photo); it != photo_fold_.end() && it->second == f)
-        for (int b = 0; b < w::kColourBins; ++b) hp_f[b] -= options_.photo_colour_weight * bins[b];
-    for (double& v : hp_f) v = std::max(v, 0.0);  // (rounding of the weighted sums)
-    fold_llr[static_cast<size_t>(f)] = colourLogRatio(hp_f, hn);
+    fold_llr.push_back(colourRatio(f));
   }
   for (auto& s : samples_) {
     const int fold = frames_[s.frame].photo_fold;

@@ -167,8 +167,7 @@ class Trainer {
   std::vector<SegmentSample> samples_;
   std::vector<FrameInfo> frames_;
   std::vector<std::string> scenes_;  ///< FrameInfo::group indexes this
-  std::vector<double> photo_colour_;
-  std::map<std::string, std::vector<double>> photo_colour_of_;  ///< photo_folds: per photo, its part of photo_colour_
+  std::map<std::string, std::vector<double>> photo_colour_of_;  ///< per photo ("" = untagged), its masks' colour bins
   TrainerCounts counts_;
 };
 

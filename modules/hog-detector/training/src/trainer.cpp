@@ -288,7 +288,7 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
   const auto hists = w::Scorer::colourHistograms(color, seg);
   // Cross-fitting: an object from a known photo is scored without that photo's positives.
   const w::Scorer* scorer = hog_only_.get();
-  if (const auto it = photo_fold_.find(photo); !photo.empty() && it != photo_fold_.end()) {
+  if (const auto it = photo_fold_.find(photo); it != photo_fold_.end()) {  // ("" is never a fold's photo)
     frames_.back().photo_fold = it->second;
     scorer = fold_hog_only_[static_cast<size_t>(it->second)].get();
     ++counts_.calib_cross_fitted;

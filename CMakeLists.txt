@@ -38,6 +38,9 @@ include(InstallDirs)
 
 # Where the shared real data lives (tests skip when it is absent).
 set(RGBD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real RGB-D data")
+# Where the shared pretrained networks live (the network stage's evidence is off without them).
+get_filename_component(shared_models "${CMAKE_SOURCE_DIR}/../shared/models" ABSOLUTE)
+set(RGBD_SHARED_MODELS_DIR "${shared_models}" CACHE PATH "Folder of the shared pretrained networks")
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)

@@ -9,6 +9,7 @@ add_library(rgbd_core
   src/label_codec.cpp
   src/segmentation.cpp
   src/detection.cpp
+  src/network_evidence.cpp
   src/sequence_folder.cpp
   src/config.cpp)
 target_include_directories(rgbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

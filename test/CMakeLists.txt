@@ -8,6 +8,7 @@ target_include_directories(rgbd_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/suppo
 target_link_libraries(rgbd_testing PUBLIC GTest::gtest rgbd_core)
 target_compile_definitions(rgbd_testing PRIVATE
   RGBD_SHARED_DATA_DIR="${RGBD_SHARED_DATA_DIR}"
+  RGBD_SHARED_MODELS_DIR="${RGBD_SHARED_MODELS_DIR}"
   RGBD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   RGBD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RGBD_LCMTYPES_JAR="${RGBD_LCMTYPES_JAR}")

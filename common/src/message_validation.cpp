@@ -1,6 +1,7 @@
 #include "rgbd/message_validation.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -109,6 +110,23 @@ std::string checkDeclaredSizes<segment_list_t>(const uint8_t* data, size_t size)
 template <>
 std::string checkDeclaredSizes<detection_list_t>(const uint8_t* data, size_t size) {
   return checkBulk(data, size, 32, "detection_list_t", {{28, 61}});
+}
+template <>
+std::string checkDeclaredSizes<segment_evidence_list_t>(const uint8_t* data, size_t size) {
+  // num_evidence at 32, embedding_length at 36; the strings, then 32 bytes an evidence and its row.
+  std::string reason = checkBulk(data, size, 40, "segment_evidence_list_t", {{32, 32}});
+  if (!reason.empty()) return reason;
+  const int32_t n = readI32(data + 32), length = readI32(data + 36);
+  if (length < 0 || length > kMaxEmbeddingLength)
+    return "segment_evidence_list_t declares embeddings of " + std::to_string(length) + " floats";
+  size_t offset = 40;
+  for (const char* field : {"network", "features"})
+    if ((offset = checkString(data, size, offset, "segment_evidence_list_t", field, reason)) == 0) return reason;
+  const long long need = static_cast<long long>(n) * (32 + 4LL * length);
+  if (need > static_cast<long long>(size - offset))
+    return "segment_evidence_list_t declares " + std::to_string(need) + " bytes of arrays but carries " +
+           std::to_string(size - offset);
+  return "";
 }
 template <>
 std::string checkDeclaredSizes<status_t>(const uint8_t* data, size_t size) {
@@ -296,6 +314,30 @@ std::string validate(const detection_list_t& m) {
     if (d.box_width < 1 || d.box_height < 1) return which + " box is empty";
     if (!finite(d.center_u) || !finite(d.center_v)) return which + " centre is not finite";
     if (d.template_index < 0) return which + " has a negative template index";
+  }
+  return "";
+}
+
+std::string validate(const segment_evidence_list_t& m) {
+  if (m.seq < 0) return "negative sequence number " + std::to_string(m.seq);
+  if (!isUtf8(m.network) || !isUtf8(m.features)) return "evidence with a network or features name that is not UTF-8 text";
+  if (!finite(m.network_ms) || m.network_ms < 0) return "network time is not a non-negative number";
+  if (static_cast<size_t>(m.num_evidence) != m.evidence.size() || m.embeddings.size() != m.evidence.size())
+    return "declared sizes disagree with the data";
+  if (m.num_segments < m.num_evidence) return "more evidence than segments";
+  std::set<int32_t> ids;
+  for (size_t i = 0; i < m.evidence.size(); ++i) {
+    const segment_evidence_t& v = m.evidence[i];
+    const std::string which = "evidence " + std::to_string(i);
+    if (v.segment_id < 1 || !ids.insert(v.segment_id).second) return which + " has a bad or repeated segment id";
+    if (v.crop_side < 1 || std::abs(v.crop_x) > kMaxImageSide || std::abs(v.crop_y) > kMaxImageSide ||
+        v.crop_side > 4 * kMaxImageSide)
+      return which + " crop is empty or out of range";
+    for (float p : {v.backpack, v.handbag, v.suitcase, v.person})
+      if (!finite(p) || p < 0 || p > 1) return which + " has a class score outside [0, 1]";
+    if (static_cast<int32_t>(m.embeddings[i].size()) != m.embedding_length) return which + " embedding has the wrong length";
+    for (float x : m.embeddings[i])
+      if (!finite(x)) return which + " embedding is not finite";
   }
   return "";
 }

@@ -124,6 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Programs, ConfigDefaults,
                                            Case{"cloud-filter", "cloud-filter", {}},
                                            Case{"segmenter", "segmenter", {}},
                                            Case{"hog-detector", "hog-detector", {"size_prior"}},
+                                           Case{"dnn-detector", "dnn-detector", {}},
                                            Case{"rgbd-viewer", "viewer", {"display"}}),
                          [](const auto& info) {
                            std::string name = info.param.program;

@@ -61,6 +61,7 @@ TEST(Validation, GoodMessagesOfEveryTypePass) {
   EXPECT_EQ(validate(makeSegments()), "");
   EXPECT_EQ(validate(makeDetections()), "");
   EXPECT_EQ(validate(makeStatus()), "");
+  EXPECT_EQ(validate(makeEvidence()), "");
 }
 
 // fuzz_messages found it: with a label step near INT32_MAX, frame_width + step - 1
@@ -81,6 +82,7 @@ TEST(Validation, TruncatedMessagesAreRejected) {
   expectTruncationsRejected(makeSegments());
   expectTruncationsRejected(makeDetections());
   expectTruncationsRejected(makeStatus());
+  expectTruncationsRejected(makeEvidence());
 }
 
 TEST(Validation, WrongFingerprintIsRejected) {
@@ -115,6 +117,12 @@ TEST(Validation, DeclaredSizeOffsetsMatchTheEncoding) {
   const status_t st = makeStatus();
   EXPECT_EQ(peek32(encode(st), 73), static_cast<int32_t>(st.module.size() + 1));
   EXPECT_EQ(detection_t()._getEncodedSizeNoHash(), 61);
+  const segment_evidence_list_t ev = makeEvidence();
+  const auto ev_buf = encode(ev);
+  EXPECT_EQ(peek32(ev_buf, 32), ev.num_evidence);
+  EXPECT_EQ(peek32(ev_buf, 36), ev.embedding_length);
+  EXPECT_EQ(peek32(ev_buf, 40), static_cast<int32_t>(ev.network.size() + 1));
+  EXPECT_EQ(segment_evidence_t()._getEncodedSizeNoHash(), 32);
 }
 
 TEST(Validation, HugeOrNegativeDeclaredSizesAreRejectedBeforeAllocation) {
@@ -142,6 +150,38 @@ TEST(Validation, HugeOrNegativeDeclaredSizesAreRejectedBeforeAllocation) {
   auto status = encode(makeStatus());
   poke32(status, 73, -2);
   EXPECT_NE(decodeReason<status_t>(status).find("module string"), std::string::npos);
+  auto ev = encode(makeEvidence());
+  poke32(ev, 36, 1 << 20);  // embeddings of a million floats each
+  EXPECT_NE(decodeReason<segment_evidence_list_t>(ev).find("embeddings of"), std::string::npos);
+  ev = encode(makeEvidence());
+  poke32(ev, 32, 1 << 24);
+  EXPECT_NE(decodeReason<segment_evidence_list_t>(ev).find("declares"), std::string::npos);
+  ev = encode(makeEvidence());
+  poke32(ev, 40, -7);
+  EXPECT_NE(decodeReason<segment_evidence_list_t>(ev).find("network string"), std::string::npos);
+}
+
+TEST(Validation, EvidenceWrongValues) {
+  const NetworkEvidence good = fromMessage(makeEvidence());
+  EXPECT_EQ(good.segments.size(), 3u);
+  EXPECT_EQ(good.find(2)->crop, cv::Rect(5, 3, 64, 64));
+  EXPECT_EQ(good.find(3)->embedding[0], 2.0f);
+  EXPECT_EQ(good.find(4), nullptr);
+  segment_evidence_list_t m = makeEvidence();
+  m.evidence[1].segment_id = 1;
+  EXPECT_NE(validate(m).find("repeated segment id"), std::string::npos) << validate(m);
+  m = makeEvidence();
+  m.evidence[0].backpack = 1.5f;
+  EXPECT_NE(validate(m).find("outside [0, 1]"), std::string::npos) << validate(m);
+  m = makeEvidence();
+  m.embeddings[2][4] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(validate(m).find("not finite"), std::string::npos) << validate(m);
+  m = makeEvidence();
+  m.num_segments = 2;
+  EXPECT_NE(validate(m).find("more evidence than segments"), std::string::npos) << validate(m);
+  NetworkEvidence uneven = good;
+  uneven.segments[1].embedding.pop_back();
+  EXPECT_THROW(toMessage(uneven), std::invalid_argument);
 }
 
 TEST(Validation, FrameWrongSizesAndUnknownEnums) {
@@ -288,16 +328,17 @@ TEST(Validation, RandomBytesNeverCrashTheDecoders) {
     // Random payloads behind each real fingerprint reach the field decoders.
     std::vector<uint8_t> buf(8 + rng() % 200);
     for (auto& b : buf) b = static_cast<uint8_t>(rng());
-    const int64_t hashes[] = {frame_t::getHash(), point_cloud_t::getHash(), segment_list_t::getHash(),
-                              detection_list_t::getHash(), status_t::getHash()};
-    const int64_t h = hashes[trial % 5];
+    const int64_t hashes[] = {frame_t::getHash(),   point_cloud_t::getHash(), segment_list_t::getHash(),
+                              detection_list_t::getHash(), status_t::getHash(), segment_evidence_list_t::getHash()};
+    const int64_t h = hashes[trial % 6];
     for (int i = 0; i < 8; ++i) buf[i] = static_cast<uint8_t>(static_cast<uint64_t>(h) >> (56 - 8 * i));
     std::string r;
-    switch (trial % 5) {
+    switch (trial % 6) {
       case 0: r = decodeReason<frame_t>(buf); break;
       case 1: r = decodeReason<point_cloud_t>(buf); break;
       case 2: r = decodeReason<segment_list_t>(buf); break;
       case 3: r = decodeReason<detection_list_t>(buf); break;
+      case 4: r = decodeReason<segment_evidence_list_t>(buf); break;
       default: r = decodeReason<status_t>(buf); break;
     }
     rejected += !r.empty();

@@ -8,6 +8,7 @@
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/message_validation.hpp"
 #include "rgbd/detection.hpp"
+#include "rgbd/network_evidence.hpp"
 #include "rgbd/segmentation.hpp"
 
 using namespace rgbd;
@@ -36,7 +37,7 @@ void run(const uint8_t* data, size_t size, Use use) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const uint8_t which = data[0] % 5;
+  const uint8_t which = data[0] % 6;
   ++data;
   --size;
   try {
@@ -45,6 +46,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 1: run<point_cloud_t>(data, size, [](const point_cloud_t&) {}); break;
       case 2: run<segment_list_t>(data, size, [](const segment_list_t& m) { fromMessage(m); }); break;
       case 3: run<detection_list_t>(data, size, [](const detection_list_t& m) { fromMessage(m); }); break;
+      case 4:
+        run<segment_evidence_list_t>(data, size, [](const segment_evidence_list_t& m) { toMessage(fromMessage(m)); });
+        break;
       default: run<status_t>(data, size, [](const status_t&) {}); break;
     }
   } catch (const CodecError&) {

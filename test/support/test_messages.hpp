@@ -6,6 +6,8 @@
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/message_validation.hpp"
 #include "rgbd/detection.hpp"
+#include "rgbd/network_evidence.hpp"
+#include "rgbd/segment_evidence_list_t.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd::test {
@@ -121,6 +123,28 @@ inline detection_list_t makeDetections() {
   }
   list.best = 2;
   return toMessage(list);
+}
+
+/// Evidence of three segments with 5-float embeddings.
+inline segment_evidence_list_t makeEvidence() {
+  NetworkEvidence e;
+  e.utime = 1700000000000000;
+  e.seq = 1;
+  e.network = "yolox_nano.onnx";
+  e.features = "test";
+  e.network_ms = 12.5;
+  e.num_segments = 4;
+  for (int i = 0; i < 3; ++i) {
+    SegmentEvidence s;
+    s.segment_id = i + 1;
+    s.crop = {10 * i - 5, 3, 64, 64};
+    s.backpack = 0.1f * i;
+    s.handbag = 0.05f;
+    s.person = 0.9f;
+    s.embedding = {1.0f * i, 2, 3, 4, 5};
+    e.segments.push_back(s);
+  }
+  return toMessage(e);
 }
 
 inline status_t makeStatus() {

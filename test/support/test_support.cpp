@@ -23,6 +23,17 @@ std::string sharedDataFile(const std::string& relative) {
   return std::filesystem::exists(p) ? p.string() : "";
 }
 
+std::string sharedModelsDir() {
+  std::string dir = RGBD_SHARED_MODELS_DIR;
+  if (const char* env = std::getenv("RGBD_SHARED_MODELS"); env && *env) dir = env;
+  return dir;
+}
+
+std::string sharedModelFile(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(sharedModelsDir()) / relative;
+  return std::filesystem::exists(p) ? p.string() : "";
+}
+
 std::string binDir() { return RGBD_BIN_DIR; }
 std::string sourceDir() { return RGBD_SOURCE_DIR; }
 std::string lcmTypesJar() { return RGBD_LCMTYPES_JAR; }

@@ -12,6 +12,10 @@ namespace rgbd::test {
 std::string sharedDataDir();
 /// The path of a file under the shared data folder; "" when it or the folder is absent.
 std::string sharedDataFile(const std::string& relative);
+/// ../shared/models (or $RGBD_SHARED_MODELS), the pretrained networks.
+std::string sharedModelsDir();
+/// The path of a file under sharedModelsDir(); "" when it or the folder is absent.
+std::string sharedModelFile(const std::string& relative);
 /// build/bin, where every program of the project lands.
 std::string binDir();
 std::string sourceDir();
@@ -73,6 +77,12 @@ struct DashlessName {
   const std::string var = ::rgbd::test::sharedDataFile(relative);                               \
   if (var.empty()) GTEST_SKIP() << "shared data '" << (relative) << "' is absent (looked in "       \
                                 << ::rgbd::test::sharedDataDir() << "; set RGBD_SHARED_DATA)"
+
+/// Skips the test, saying why, when the shared pretrained network file is absent.
+#define RGBD_REQUIRE_SHARED_MODEL(var, relative)                                                 \
+  const std::string var = ::rgbd::test::sharedModelFile(relative);                            \
+  if (var.empty()) GTEST_SKIP() << "shared model '" << (relative) << "' is absent (looked in "    \
+                                << ::rgbd::test::sharedModelsDir() << "; set RGBD_SHARED_MODELS)"
 
 /// Skips the test, saying why, when no private network namespace can be made.
 #define RGBD_REQUIRE_NETNS()                                                      \

@@ -8,6 +8,7 @@
 #include "rgbd/detection_list_t.hpp"
 #include "rgbd/frame_t.hpp"
 #include "rgbd/point_cloud_t.hpp"
+#include "rgbd/segment_evidence_list_t.hpp"
 #include "rgbd/segment_list_t.hpp"
 #include "rgbd/status_t.hpp"
 
@@ -18,11 +19,14 @@ constexpr int8_t kLastDetectionMethod = detection_t::METHOD_WHITENED_HOG;
 
 /// Largest image side accepted anywhere (pixels): bigger claims are malformed, not sensors.
 constexpr int kMaxImageSide = 8192;
+/// Longest per-segment embedding accepted (floats) in a segment_evidence_list_t.
+constexpr int kMaxEmbeddingLength = 4096;
 
 std::string validate(const frame_t& msg);
 std::string validate(const point_cloud_t& msg);
 std::string validate(const segment_list_t& msg);
 std::string validate(const detection_list_t& msg);
+std::string validate(const segment_evidence_list_t& msg);
 std::string validate(const status_t& msg);
 
 /// The declared bulk sizes of an encoded message, read before decoding so that a

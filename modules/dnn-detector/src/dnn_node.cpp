@@ -1,0 +1,113 @@
+#include "rgbd/dnn_detector/dnn_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+
+#include "rgbd/frame_codec.hpp"
+#include "rgbd/frame_joiner.hpp"
+#include "rgbd/latest_worker.hpp"
+#include "rgbd/segment_evidence_list_t.hpp"
+#include "rgbd/segmentation.hpp"
+#include "rgbd/status_t.hpp"
+
+namespace rgbd {
+
+void addDnnNodeOptions(CLI::App& app, DnnNodeOptions& o) {
+  app.add_option("--frame-channel", o.frame_channel, "Input frames")->capture_default_str();
+  app.add_option("--segments-channel", o.segments_channel, "Input segments")->capture_default_str();
+  app.add_option("--evidence-channel", o.evidence_channel, "Output evidence (rgbd::segment_evidence_list_t)")
+      ->capture_default_str();
+  app.add_option("--join-frames", o.join_frames, "Frames kept waiting for their segments")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+}
+
+void addEvidenceOptions(CLI::App& app, dnn::EvidenceParams& p) {
+  app.add_option("--network", p.network, "The COCO-trained YOLOX ONNX file (default: the build's, " +
+                                             dnn::defaultNetworkPath() + ")");
+  app.add_option("--crop-px", p.crop_px, "Network input side of a segment's crop (a multiple of 32)")
+      ->capture_default_str();
+  app.add_option("--context", p.context, "Crop side = this x the longer side of the segment's box")
+      ->capture_default_str();
+  app.add_option("--min-crop-px", p.min_crop_px, "Smallest crop side, frame pixels")->capture_default_str();
+  app.add_option("--min-points", p.min_points, "Segments of fewer cloud points are not looked at")
+      ->capture_default_str();
+  app.add_option("--min-side", p.min_side_px, "Nor those whose box is thinner (pixels)")->capture_default_str();
+  app.add_option("--max-segments", p.max_segments,
+                 "At most this many segments a frame (largest extent nearest 0.3 m first)")
+      ->capture_default_str();
+  app.add_option("--min-iou", p.min_iou, "IoU of a network box with the segment's box to speak for it")
+      ->capture_default_str();
+  app.add_option("--batch", p.batch, "Crops per forward pass")->capture_default_str();
+  app.add_option("--threads", p.threads, "OpenCV threads for the network (0 = OpenCV's default)")
+      ->capture_default_str();
+}
+
+struct DnnNode::Impl {
+  using Joiner = FrameJoiner<frame_t, segment_list_t>;
+  // Each joined pair travels with its receipt time, so the status latency is receipt to publish.
+  struct Input {
+    frame_t frame;
+    segment_list_t segments;
+    int64_t received = 0;
+  };
+  Impl(dnn::EvidenceExtractor& extractor, size_t join_frames)
+      : joiner(FrameJoinerOptions{true, false, join_frames, 2}), worker([&extractor](const Input& in) {
+          const RgbdFrame frame = decodeColour(in.frame);
+          const Segmentation segmentation = fromMessage(in.segments);
+          return toMessage(extractor.compute(frame.color, segmentation));
+        }) {}
+  Joiner joiner;
+  LatestWorker<Input, segment_evidence_list_t> worker;
+  int64_t dropped_reported = 0;
+};
+
+DnnNode::DnnNode(LcmNode& node, dnn::EvidenceExtractor& extractor, DnnNodeOptions options)
+    : node_(node), options_(std::move(options)),
+      impl_(std::make_unique<Impl>(extractor, size_t(std::max(1, options_.join_frames)))) {
+  auto handle = [this](std::optional<Impl::Joiner::Joined> joined) {
+    Impl& m = *impl_;
+    if (const int64_t d = m.joiner.droppedFrames() - m.dropped_reported; d > 0) {
+      node_.countDropped(d);
+      m.dropped_reported = m.joiner.droppedFrames();
+    }
+    if (!joined) return;
+    // A frame replaced before the network started on it is one the network had no time for.
+    if (m.worker.offer(Impl::Input{std::move(joined->frame), std::move(*joined->segments), node_.handlingSince()}))
+      node_.countDropped(1);
+  };
+  node_.subscribe<frame_t>(
+      options_.frame_channel, [this, handle](const frame_t& m) { handle(impl_->joiner.addFrame(m)); },
+      options_.join_frames, true);
+  node_.subscribe<segment_list_t>(
+      options_.segments_channel, [this, handle](const segment_list_t& m) { handle(impl_->joiner.addSegments(m)); },
+      2, false);
+  spdlog::info("dnn-detector: {} ({}), {} + {} -> {}", extractor.params().network, extractor.features(),
+               options_.frame_channel, options_.segments_channel, options_.evidence_channel);
+}
+
+DnnNode::~DnnNode() = default;
+
+bool DnnNode::busy() const { return impl_->worker.busy(); }
+
+void DnnNode::spinOnce(int timeout_ms) {
+  // Short waits while working: the evidence goes out within ~2 ms of being ready.
+  node_.spinOnce(busy() ? std::min(timeout_ms, 2) : timeout_ms);
+  while (auto r = impl_->worker.takeResult()) {
+    if (r->error.empty()) {
+      node_.publish(options_.evidence_channel, r->out, r->input.received);
+      ++published_;
+      node_.setState(status_t::STATE_OK);
+    } else {
+      node_.reject(options_.frame_channel, "frame " + std::to_string(r->input.frame.seq) + ": " + r->error);
+    }
+  }
+}
+
+int DnnNode::run() {
+  while (node_.ok()) spinOnce(50);
+  return node_.run();  // ok() is false: the last heartbeat and the summary line
+}
+
+}  // namespace rgbd

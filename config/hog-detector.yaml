@@ -6,7 +6,7 @@
 # --methods whitened-hog,multi-scale,... to see them; rgbd-eval runs all five for Table 1.
 methods: [whitened-hog]   # the first decides the best detection
 # model: build/share/rgbd/whitened_hog_model.json (the default: trained by the build; --model FILE)
-whitened-terms: hog,shape,colour   # each subset has its own learned weights and threshold in the model
+whitened-terms: auto   # the model's default terms; or any of hog,shape,colour,net-scores,net-embedding (each subset has its own weights and threshold)
 whitened-threshold: -1             # < 0: the model's learned threshold
 whitened-min-side: 12              # pixels
 hog-weighting: opencv

@@ -1,11 +1,11 @@
 rgbd_add_test(NAME hog_detector_test
-  SOURCES hog_test.cpp detector_test.cpp whitened_test.cpp segment_forest_test.cpp
+  SOURCES hog_test.cpp detector_test.cpp whitened_test.cpp network_term_test.cpp segment_forest_test.cpp
   LIBS rgbd_hog_detector
   TIMEOUT 120)
 
 # DetectorNode over memq://, and the program over udpm in a private network namespace (skips without one).
 rgbd_add_test(NAME hog_detector_node_test
-  SOURCES node_test.cpp
+  SOURCES node_test.cpp evidence_join_test.cpp
   LIBS rgbd_hog_detector_node PkgConfig::LCM
   LABELS integration
   TIMEOUT 60)

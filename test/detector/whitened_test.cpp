@@ -20,6 +20,7 @@
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
 #include "test_images.hpp"
+#include "test_models.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -135,44 +136,9 @@ TEST(WhitenedHog, LdaTemplateEqualsTheExplicitInverseAndOpenCvSolve) {
   EXPECT_LT(diff / wv.cwiseAbs().maxCoeff(), 1e-6);
 }
 
-// A small model trained here: background from textured images, one template from a textured prototype.
-w::Model tinyModel(const cv::Mat& prototype) {
-  const rgbd::hog::HogExtractor ex;
-  w::Model m;
-  w::BackgroundStats bg(m.blocksPerSide() - 1);
-  for (unsigned s = 1; s <= 3; ++s) bg.accumulate(ex.compute(rgbd::detector_test::texturedImage({320, 240}, 100 + s)));
-  bg.accumulate(ex.compute(rgbd::detector_test::smoothBackground({320, 240})));
-  bg.finish();
-  const int b = m.blocksPerSide();
-  const auto grid = w::canonicalGrid(ex, prototype, cv::Rect(0, 0, prototype.cols, prototype.rows), m.window_cells,
-                                     m.margin_cells);
-  const Eigen::VectorXd mu_pos = w::windowVector(grid, m.margin_cells, m.margin_cells, b).cast<double>();
-  const Eigen::VectorXd mu_bg = bg.windowMean(b, b);
-  m.lambda = 0.01 * bg.gamma(0, 0).diagonal().mean();
-  const Eigen::VectorXd wv = w::ldaTemplate(bg.windowCovariance(b, b), mu_pos, mu_bg, m.lambda);
-  w::Template t;
-  t.name = "textured";
-  t.w = wv.cast<float>();
-  t.offset = static_cast<float>(wv.dot(mu_bg));
-  t.norm = static_cast<float>(std::sqrt(wv.dot(mu_pos - mu_bg)));
-  m.templates.push_back(t);
-  m.background_mean = bg.mean();
-  m.background_cov0 = bg.gamma(0, 0);
-  m.shape.assign(4, w::GaussianRatio{});
-  for (int k = 0; k < 4; ++k) m.shape[k].feature = w::kShapeFeatureNames[k];
-  m.colour_llr.assign(w::kColourBins, 0.0);
-  // p > 0.5 exactly when z > 8 (the few textured background images here are close to the
-  // prototype's own generator: another texture scores up to ~6).
-  for (int terms = 1; terms <= w::kAllTerms; ++terms) {
-    w::Combiner c;
-    c.terms = terms;
-    c.weights = {1, 0, 0};
-    c.bias = -8.0;
-    c.threshold = 0.5;
-    m.combiners.push_back(c);
-  }
-  return m;
-}
+// A small model trained here: background from textured images, one template from a textured
+// prototype (test_models.hpp).
+using rgbd::whitened_test::tinyModel;
 
 rgbd::Segment segmentAt(int id, cv::Rect box) {
   rgbd::Segment s;

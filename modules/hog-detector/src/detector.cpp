@@ -84,7 +84,8 @@ HogDetector::HogDetector(DetectorParams params) : params_(std::move(params)), ex
 }
 
 void HogDetector::setModel(const whitened::Model& model) {
-  scorer_ = std::make_unique<whitened::Scorer>(model, params_.whitened_terms, params_.whitened_min_side_px);
+  const int terms = params_.whitened_terms == whitened::kAutoTerms ? model.default_terms : params_.whitened_terms;
+  scorer_ = std::make_unique<whitened::Scorer>(model, terms, params_.whitened_min_side_px);
 }
 
 double HogDetector::whitenedThreshold() const {
@@ -92,15 +93,19 @@ double HogDetector::whitenedThreshold() const {
   return scorer_ ? scorer_->combiner().threshold : 0.5;
 }
 
-std::vector<Detection> HogDetector::whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation) {
+std::vector<Detection> HogDetector::whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation,
+                                                       const NetworkEvidence* evidence) {
   if (!scorer_) throw std::logic_error("detector: whitened-hog needs a model (setModel)");
   std::vector<Detection> out;
-  const double threshold_logit = whitened::logitOf(whitenedThreshold());
+  // A threshold given overrides the learned ones (one per combiner: with and without the network).
+  const bool given = params_.whitened_threshold >= 0;
+  const double given_logit = whitened::logitOf(params_.whitened_threshold);
   std::map<int, const Segment*> by_id;
   for (const Segment& s : segmentation.segments) by_id[s.id] = &s;
-  for (const whitened::SegmentScore& s : scorer_->score(color, segmentation)) {
+  if (evidence && scorer_->scores(*evidence)) ++stats_.frames_with_evidence;
+  for (const whitened::SegmentScore& s : scorer_->score(color, segmentation, evidence)) {
     ++stats_.hypotheses;
-    if (s.logit < threshold_logit) continue;  // the learned threshold: a frame may have no detection
+    if (s.logit < (given ? given_logit : s.threshold_logit)) continue;  // a frame may have no detection
     Detection d;
     d.segment_id = s.segment_id;
     d.method = DetectionMethod::kWhitenedHog;
@@ -221,8 +226,9 @@ void HogDetector::slideAll(const hog::BlockGrid& grid, const ScaledPrototype& sp
 }
 
 std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const cv::Mat& color,
-                                                   const hog::BlockGrid& grid, const Segmentation& segmentation) {
-  if (method == DetectionMethod::kWhitenedHog) return whitenedHypotheses(color, segmentation);
+                                                   const hog::BlockGrid& grid, const Segmentation& segmentation,
+                                                   const NetworkEvidence* evidence) {
+  if (method == DetectionMethod::kWhitenedHog) return whitenedHypotheses(color, segmentation, evidence);
   std::vector<Detection> out;
   if (method == DetectionMethod::kImageOnly) {
     for (size_t p = 0; p < prototypes_.size(); ++p)
@@ -301,7 +307,8 @@ std::vector<Detection> HogDetector::hypothesesImpl(DetectionMethod method, const
   return out;
 }
 
-DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segmentation) {
+DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segmentation,
+                                  const NetworkEvidence* evidence) {
   const bool report_method = std::any_of(params_.methods.begin(), params_.methods.end(),
                                          [](DetectionMethod m) { return m != DetectionMethod::kWhitenedHog; });
   if (report_method && prototypes_.empty()) throw std::logic_error("detector: setPrototypes() before detect()");
@@ -320,7 +327,7 @@ DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segm
   const hog::BlockGrid grid = sliding ? extractor_.compute(color) : hog::BlockGrid();
   score_cache_.clear();
   for (DetectionMethod m : params_.methods) {
-    std::vector<Detection> kept = nonMaximumSuppression(hypothesesImpl(m, color, grid, segmentation), params_.nms_iou,
+    std::vector<Detection> kept = nonMaximumSuppression(hypothesesImpl(m, color, grid, segmentation, evidence), params_.nms_iou,
                                                         params_.max_detections_per_method);
     list.detections.insert(list.detections.end(), kept.begin(), kept.end());
   }
@@ -329,8 +336,9 @@ DetectionList HogDetector::detect(const cv::Mat& color, const Segmentation& segm
   return list;
 }
 
-DetectionList HogDetector::detect(const RgbdFrame& frame, const Segmentation& segmentation) {
-  DetectionList list = detect(frame.color, segmentation);
+DetectionList HogDetector::detect(const RgbdFrame& frame, const Segmentation& segmentation,
+                                  const NetworkEvidence* evidence) {
+  DetectionList list = detect(frame.color, segmentation, evidence);
   list.utime = frame.utime;
   list.seq = frame.seq;
   return list;

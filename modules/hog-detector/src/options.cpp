@@ -14,7 +14,7 @@ DetectorParams DetectorOptions::resolve() const {
   DetectorParams p = params;
   p.methods.clear();
   for (const std::string& m : methods) p.methods.push_back(parseMethod(m));
-  p.whitened_terms = whitened::parseTerms(whitened_terms);
+  p.whitened_terms = whitened_terms == "auto" ? whitened::kAutoTerms : whitened::parseTerms(whitened_terms);
   if (hog_weighting == "opencv")
     p.hog.weighting = hog::Weighting::kOpenCv;
   else if (hog_weighting == "cell-shared")
@@ -92,8 +92,9 @@ void addDetectorOptions(CLI::App& app, DetectorOptions& o) {
                  "the generated scenes, build/share/rgbd/whitened_hog_model.json)")
       ->type_name("FILE");
   app.add_option("--whitened-terms", o.whitened_terms,
-                 "whitened-hog: terms that score, any of hog,shape,colour (each subset has its own learned weights "
-                 "and threshold in the model; for ablation)")
+                 "whitened-hog: terms that score, any of hog,shape,colour,net-scores,net-embedding (each subset has "
+                 "its own learned weights and threshold in the model; for ablation), or auto: the model's default "
+                 "terms (with the network's when the model has them)")
       ->capture_default_str();
   app.add_option("--whitened-threshold", p.whitened_threshold,
                  "whitened-hog: report hypotheses whose probability is at least this (< 0 = the model's learned "

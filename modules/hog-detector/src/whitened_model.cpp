@@ -25,17 +25,23 @@ int parseTerms(const std::string& list) {
     else if (t == "shape") bits |= kShapeTerm;
     else if (t == "colour" || t == "color") bits |= kColourTerm;
     else if (t == "all") bits |= kAllTerms;
-    else if (!t.empty()) throw std::invalid_argument("unknown whitened-hog term '" + t + "' (use hog, shape, colour)");
+    else if (t == "net-scores") bits |= kNetScoresTerm;
+    else if (t == "net-embedding") bits |= kNetEmbeddingTerm;
+    else if (t == "network") bits |= kNetworkTerms;
+    else if (!t.empty())
+      throw std::invalid_argument("unknown whitened-hog term '" + t +
+                                  "' (use hog, shape, colour, net-scores, net-embedding)");
   }
-  if (bits == 0) throw std::invalid_argument("whitened-hog: no term selected (use hog, shape, colour)");
+  if (bits == 0) throw std::invalid_argument("whitened-hog: no term selected (use hog, shape, colour, net-scores, net-embedding)");
   return bits;
 }
 
 std::string termsName(int terms) {
   std::string s;
-  if (terms & kHogTerm) s += "hog";
-  if (terms & kShapeTerm) s += std::string(s.empty() ? "" : ",") + "shape";
-  if (terms & kColourTerm) s += std::string(s.empty() ? "" : ",") + "colour";
+  for (const auto& [bit, name] : {std::pair<int, const char*>{kHogTerm, "hog"}, {kShapeTerm, "shape"},
+                                  {kColourTerm, "colour"}, {kNetScoresTerm, "net-scores"},
+                                  {kNetEmbeddingTerm, "net-embedding"}})
+    if (terms & bit) s += std::string(s.empty() ? "" : ",") + name;
   return s;
 }
 
@@ -61,16 +67,35 @@ int colourBin(const cv::Vec3b& lab) {
   return (l * kColourBinsA + chroma(lab[1], kColourBinsA)) * kColourBinsB + chroma(lab[2], kColourBinsB);
 }
 
-double Combiner::logit(double hog, double shape, double colour, double margin) const {
+double Combiner::logit(double hog, double shape, double colour, double margin, const NetworkFeatures& net) const {
   double t = bias + margin_weight * margin;
   if (terms & kHogTerm) t += weights[0] * hog;
   if (terms & kShapeTerm) t += weights[1] * shape;
   if (terms & kColourTerm) t += weights[2] * colour;
+  if (terms & kNetEmbeddingTerm) t += network_weights[0] * net.embedding;
+  if (terms & kNetScoresTerm)
+    t += network_weights[1] * net.backpack + network_weights[2] * net.handbag + network_weights[3] * net.suitcase;
   return t;
 }
 
-double Combiner::probability(double hog, double shape, double colour, double margin) const {
-  return 1.0 / (1.0 + std::exp(-logit(hog, shape, colour, margin)));
+double Combiner::probability(double hog, double shape, double colour, double margin, const NetworkFeatures& net) const {
+  return 1.0 / (1.0 + std::exp(-logit(hog, shape, colour, margin, net)));
+}
+
+double NetworkTerm::embeddingLogit(const std::vector<float>& e) const {
+  if (e.size() != weights.size()) return 0.0;
+  double t = bias;
+  for (size_t i = 0; i < e.size(); ++i) t += weights[i] * ((e[i] - mean[i]) / scale[i]);
+  return t;
+}
+
+double NetworkTerm::scoreLogit(float p) {
+  const double q = std::clamp(static_cast<double>(p), 1e-4, 1.0 - 1e-4);
+  return std::log(q / (1.0 - q));
+}
+
+NetworkFeatures NetworkTerm::featuresOf(const SegmentEvidence& e) const {
+  return {embeddingLogit(e.embedding), scoreLogit(e.backpack), scoreLogit(e.handbag), scoreLogit(e.suitcase)};
 }
 
 double logitOf(double p) {
@@ -163,9 +188,14 @@ nlohmann::json Model::toJson() const {
     nlohmann::json cj = {{"terms", termsName(c.terms)}, {"weights", c.weights}, {"bias", c.bias},
                          {"margin_weight", c.margin_weight}, {"threshold", c.threshold},
                          {"train_recall", c.train_recall}, {"train_fp_per_frame", c.train_fp_per_frame}};
+    if (c.terms & kNetworkTerms) cj["network_weights"] = c.network_weights;
     if (!c.forest.empty()) cj["forest"] = packText(c.forest.toText());
     j["combiners"].push_back(std::move(cj));
   }
+  if (default_terms != kAllTerms) j["default_terms"] = termsName(default_terms);
+  if (!network.empty())
+    j["network"] = {{"features", network.features}, {"mean", network.mean}, {"scale", network.scale},
+                    {"weights", network.weights}, {"bias", network.bias}};
   j["training"] = training;
   return j;
 }
@@ -204,6 +234,9 @@ Combiner combinerFromJson(const nlohmann::json& c, const std::string& file) {
   Combiner cb;
   cb.terms = parseTerms(key(c, "terms", file).get<std::string>());
   cb.weights = key(c, "weights", file).get<std::array<double, 3>>();
+  if (cb.terms & kNetworkTerms) cb.network_weights = key(c, "network_weights", file).get<std::array<double, 4>>();
+  for (double w : cb.network_weights)
+    if (!std::isfinite(w)) bad(file, "network_weights must be finite");
   cb.bias = key(c, "bias", file).get<double>();
   cb.threshold = key(c, "threshold", file).get<double>();
   cb.margin_weight = c.value("margin_weight", 0.0);  // absent in models before the margin term
@@ -214,6 +247,23 @@ Combiner combinerFromJson(const nlohmann::json& c, const std::string& file) {
     cb.forest = SegmentForest::fromText(unpackText(c.at("forest"), file),
                                         static_cast<int>(forestInput(cb.terms, {}).size()), file);
   return cb;
+}
+
+NetworkTerm networkFromJson(const nlohmann::json& n, const std::string& file) {
+  NetworkTerm t;
+  t.features = key(n, "features", file).get<std::string>();
+  t.mean = key(n, "mean", file).get<std::vector<float>>();
+  t.scale = key(n, "scale", file).get<std::vector<float>>();
+  t.weights = key(n, "weights", file).get<std::vector<float>>();
+  t.bias = key(n, "bias", file).get<double>();
+  if (t.features.empty()) bad(file, "network.features is empty");
+  if (t.mean.size() != t.weights.size() || t.scale.size() != t.weights.size())
+    bad(file, "network mean, scale and weights differ in length");
+  for (size_t i = 0; i < t.weights.size(); ++i)
+    if (!std::isfinite(t.mean[i]) || !(t.scale[i] > 0) || !std::isfinite(t.weights[i]))
+      bad(file, "network term has a non-finite value or a scale <= 0");
+  if (!std::isfinite(t.bias)) bad(file, "network bias must be finite");
+  return t;
 }
 
 // The window geometry and the background statistics.
@@ -260,6 +310,14 @@ Model Model::fromJson(const nlohmann::json& j, const std::string& file) {
       bad(file, "colour_llr must have " + std::to_string(kColourBins) + " values");
     for (const auto& c : key(j, "combiners", file)) m.combiners.push_back(combinerFromJson(c, file));
     if (m.combiners.empty()) bad(file, "no combiners");
+    if (j.contains("network")) m.network = networkFromJson(j.at("network"), file);
+    if (j.contains("default_terms")) {
+      m.default_terms = parseTerms(j.at("default_terms").get<std::string>());
+      m.combiner(m.default_terms);  // throws (named below) when it has no combiner
+    }
+    for (const Combiner& c : m.combiners)
+      if ((c.terms & kNetworkTerms) && m.network.empty())
+        bad(file, "combiner '" + termsName(c.terms) + "' has network terms but the model has no network");
     m.training = j.value("training", nlohmann::json::object());
   } catch (const nlohmann::json::exception& e) {
     bad(file, std::string("wrong value type (") + e.what() + ")");

@@ -83,7 +83,16 @@ Eigen::VectorXf windowVector(const hog::BlockGrid& grid, int bx, int by, int blo
 Scorer::Scorer(Model model, int terms, int min_segment_side_px)
     : model_(std::move(model)), terms_(terms), min_side_(std::max(1, min_segment_side_px)) {
   combiner_ = model_.combiner(terms_);
+  if ((terms_ & kNetworkTerms) && model_.network.empty())
+    throw std::invalid_argument("whitened-hog model has no network term for the terms '" + termsName(terms_) + "'");
+  // Segments the network did not look at: the same terms without the network's (none left: the
+  // combiner itself, which then has no term to lose).
+  fallback_ = (terms_ & kNetworkTerms) && (terms_ & kAllTerms) ? model_.combiner(terms_ & kAllTerms) : combiner_;
   if (model_.templates.empty()) throw std::invalid_argument("whitened-hog model has no templates");
+}
+
+bool Scorer::scores(const NetworkEvidence& evidence) const {
+  return (terms_ & kNetworkTerms) && evidence.features == model_.network.features;
 }
 
 SegmentScore Scorer::hogTerm(const cv::Mat& color, const cv::Rect& box) const {
@@ -147,7 +156,9 @@ std::vector<std::vector<int>> Scorer::colourHistograms(const cv::Mat& color, con
   return out;
 }
 
-std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation& segmentation) const {
+std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation& segmentation,
+                                        const NetworkEvidence* evidence) const {
+  const NetworkEvidence* usable = evidence && scores(*evidence) ? evidence : nullptr;
   std::vector<SegmentScore> out;
   std::vector<const Segment*> scored;  // out[i]'s segment
   const cv::Rect frame(0, 0, color.cols, color.rows);
@@ -181,6 +192,10 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
       }
       s.colour = n > 0 ? static_cast<float>(sum / n) : 0.0f;
     }
+    if (const SegmentEvidence* e = usable ? usable->find(seg.id) : nullptr) {
+      s.network = true;
+      s.net = model_.network.featuresOf(*e);
+    }
     out.push_back(s);
     scored.push_back(&seg);
   }
@@ -192,11 +207,18 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
   for (size_t i = 0; i < out.size(); ++i) {
     SegmentScore& s = out[i];
     s.margin = (terms_ & kHogTerm) ? static_cast<float>(margins[i]) : 0.0f;
-    if (combiner_.forest.empty()) {
-      s.logit = combiner_.logit(s.hog, s.shape, s.colour, s.margin);
+    // Without the network's evidence, no network term: a segment the network has not seen is not
+    // one it found nothing in.
+    const bool network = s.network || !(terms_ & kNetworkTerms);
+    const Combiner& c = network ? combiner_ : fallback_;
+    if ((terms_ & kNetworkTerms) && !(terms_ & kAllTerms) && !s.network) {
+      s.logit = -1e300;  // network terms alone: nothing to score this segment with
+    } else if (c.forest.empty()) {
+      s.logit = c.logit(s.hog, s.shape, s.colour, s.margin, s.net);
     } else {
-      s.logit = forestLogit(combiner_.forest.predict(forestInput(terms_, describe(s, *scored[i]))));
+      s.logit = forestLogit(c.forest.predict(forestInput(c.terms, describe(s, *scored[i]))));
     }
+    s.threshold_logit = logitOf(c.threshold);
     s.probability = static_cast<float>(1.0 / (1.0 + std::exp(-s.logit)));
   }
   return out;

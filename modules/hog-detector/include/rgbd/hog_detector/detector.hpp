@@ -68,7 +68,8 @@ struct DetectorParams {
   int max_detections_per_method = 50;  ///< after NMS, the best ones kept
   // whitened-hog (whitened.hpp): a model file written by rgbd-train-detector.
   std::string whitened_model;          ///< "" = defaultModelPath()
-  int whitened_terms = whitened::kAllTerms;  ///< which terms score (each subset has its own learned combiner)
+  /// Which terms score (each subset has its own learned combiner); kAutoTerms: the model's default_terms.
+  int whitened_terms = whitened::kAutoTerms;
   double whitened_threshold = -1;      ///< on the combined probability; < 0 = the model's learned one
   int whitened_min_side_px = 12;       ///< segment boxes thinner than this are not scored
 };
@@ -94,6 +95,7 @@ struct DetectorStats {
   int64_t segments_too_small = 0;      ///< box thinner than min_segment_side_px
   int64_t windows_too_large = 0;       ///< a prototype scale larger than the frame
   int64_t windows_not_fitting = 0;     ///< SmallSegment::kSkip: a window larger than the segment box
+  int64_t frames_with_evidence = 0;    ///< frames whose network evidence the model scored
 };
 
 class HogDetector {
@@ -116,8 +118,11 @@ class HogDetector {
 
   /// Runs every configured method. `color` is the frame's CV_8UC3 image; segments'
   /// boxes are on its pixel grid. Deterministic: the same inputs give the same list.
-  DetectionList detect(const cv::Mat& color, const Segmentation& segmentation);
-  DetectionList detect(const RgbdFrame& frame, const Segmentation& segmentation);
+  /// `evidence`: dnn-detector's for the same frame (nullptr = none): with a model that has network
+  /// terms (whitened_terms), the segments it covers are scored with them.
+  DetectionList detect(const cv::Mat& color, const Segmentation& segmentation, const NetworkEvidence* evidence = nullptr);
+  DetectionList detect(const RgbdFrame& frame, const Segmentation& segmentation,
+                       const NetworkEvidence* evidence = nullptr);
 
   const DetectorParams& params() const { return params_; }
   const DetectorStats& stats() const { return stats_; }
@@ -140,7 +145,7 @@ class HogDetector {
   /// frame: overlapping segments and the schemes of one frame share the scores.
   float windowScore(const hog::BlockGrid& grid, const ScaledPrototype& sp, int cx, int cy);
   std::vector<Detection> hypothesesImpl(DetectionMethod method, const cv::Mat& color, const hog::BlockGrid& grid,
-                                        const Segmentation& segmentation);
+                                        const Segmentation& segmentation, const NetworkEvidence* evidence);
   enum class Slid { kScored, kTooLarge, kDoesNotFit };
   /// Best window of sp inside region (see the header comment) into best.
   Slid slide(const hog::BlockGrid& grid, const cv::Rect& region, const ScaledPrototype& sp, Detection& best);
@@ -153,7 +158,8 @@ class HogDetector {
   DetectorStats stats_;
   std::map<const ScaledPrototype*, std::vector<float>> score_cache_;  // per frame; NaN = not yet computed
   std::unique_ptr<whitened::Scorer> scorer_;
-  std::vector<Detection> whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation);
+  std::vector<Detection> whitenedHypotheses(const cv::Mat& color, const Segmentation& segmentation,
+                                            const NetworkEvidence* evidence);
 };
 
 }  // namespace rgbd

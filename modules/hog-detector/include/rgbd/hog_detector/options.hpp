@@ -14,7 +14,7 @@ namespace rgbd {
 struct DetectorOptions {
   std::vector<std::string> prototypes;  ///< image paths
   std::vector<std::string> methods = {"whitened-hog", "multi-scale", "single-scale", "target-scaling", "image-only"};
-  std::string whitened_terms = "hog,shape,colour";
+  std::string whitened_terms = "auto";  ///< the model's default_terms
   std::string hog_weighting = "opencv";  ///< opencv | cell-shared
   std::string small_segment = "centre";  ///< centre | skip
   DetectorParams params;

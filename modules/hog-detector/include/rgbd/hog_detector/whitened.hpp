@@ -15,9 +15,14 @@
 //    log extents and height above the support plane, learned on generated scenes;
 //  - colour term: mean log-likelihood ratio of the segment's pixels in a coarse
 //    L*a*b* histogram (bag vs other segments), learned likewise;
+//  - network terms (issue #32), from dnn-detector's evidence (rgbd/network_evidence.hpp): the
+//    COCO network's backpack, handbag and suitcase scores on the segment's crop (as log-odds),
+//    and the logit of a linear model of its embedding (pooled class features) learned on the
+//    calibration frames' real segments;
 //  - a combination of the terms and a threshold on it, one per subset of terms (for the
 //    ablation), learned on calibration frames: either logistic (the weighted sum of the terms
-//    above) or a forest over the terms' raw features (segment_forest.hpp).
+//    above) or a forest over the terms' raw features (segment_forest.hpp). A segment the network
+//    did not look at is scored by the combiner of the same terms without the network's.
 // The model (templates, background statistics, terms, weights, thresholds) is a JSON
 // file written by rgbd-train-detector.
 #include <Eigen/Core>
@@ -28,13 +33,26 @@
 
 #include "rgbd/hog_detector/hog.hpp"
 #include "rgbd/hog_detector/segment_forest.hpp"
+#include "rgbd/network_evidence.hpp"
 #include "rgbd/segmentation.hpp"
 
 namespace rgbd::whitened {
 
-/// Term bits (a subset selects one combiner of the model).
-enum Term : int { kHogTerm = 1, kShapeTerm = 2, kColourTerm = 4, kAllTerms = 7 };
-/// "hog,shape,colour" -> bits; throws std::invalid_argument naming a bad term or an empty set.
+/// Term bits (a subset selects one combiner of the model). kAllTerms: the image and geometry terms;
+/// the network's two come from dnn-detector's evidence.
+enum Term : int {
+  kHogTerm = 1,
+  kShapeTerm = 2,
+  kColourTerm = 4,
+  kAllTerms = 7,
+  kNetScoresTerm = 8,      ///< the network's bag class scores on the segment's crop
+  kNetEmbeddingTerm = 16,  ///< the embedding's linear model
+  kNetworkTerms = 24,
+  kEveryTerm = 31,
+  kAutoTerms = -1          ///< the model's default_terms (DetectorParams, options)
+};
+/// "hog,shape,colour,net-scores,net-embedding" ("all": the first three; "network": the last two)
+/// -> bits; throws std::invalid_argument naming a bad term or an empty set.
 int parseTerms(const std::string& list);
 std::string termsName(int terms);
 
@@ -103,11 +121,19 @@ inline constexpr int kColourBinsL = 4, kColourBinsA = 6, kColourBinsB = 6;
 inline constexpr int kColourBins = kColourBinsL * kColourBinsA * kColourBinsB;
 int colourBin(const cv::Vec3b& lab8);
 
+/// The network terms of a segment, as the combiner adds them.
+struct NetworkFeatures {
+  double embedding = 0;                    ///< the embedding model's logit
+  double backpack = 0, handbag = 0, suitcase = 0;  ///< the class scores' log-odds (NetworkTerm::scoreLogit)
+};
+
 /// Combination of the terms in `terms` (bits): logistic, p = 1 / (1 + exp(-(bias + sum weight_k term_k))),
 /// or, when `forest` is not empty, the forest's probability over forestInput(terms, ...).
 struct Combiner {
   int terms = kAllTerms;
   std::array<double, 3> weights{0, 0, 0};  ///< hog, shape, colour (0 for terms outside the subset)
+  /// embedding, backpack, handbag, suitcase (kNetEmbeddingTerm, kNetScoresTerm; 0 outside the subset).
+  std::array<double, 4> network_weights{0, 0, 0, 0};
   double bias = 0;
   double threshold = 0.5;                   ///< on p: hypotheses below it are not reported
   double train_recall = 0, train_fp_per_frame = 0;  ///< on the calibration frames
@@ -119,8 +145,24 @@ struct Combiner {
   SegmentForest forest;  ///< empty: the logistic combination
   /// bias + the weighted terms: thresholds are compared here, where p = sigmoid(logit) near 1
   /// (bags scoring 20 and more) still differ.
-  double logit(double hog, double shape, double colour, double margin = 0) const;
-  double probability(double hog, double shape, double colour, double margin = 0) const;
+  double logit(double hog, double shape, double colour, double margin = 0, const NetworkFeatures& net = {}) const;
+  double probability(double hog, double shape, double colour, double margin = 0,
+                     const NetworkFeatures& net = {}) const;
+};
+
+/// The network's terms: how dnn-detector's evidence becomes NetworkFeatures.
+struct NetworkTerm {
+  /// EvidenceExtractor::features() of the evidence it was trained on: other evidence is not scored.
+  std::string features;
+  /// The embedding's logistic model on standardised values: bias + weights . ((e - mean) / scale).
+  std::vector<float> mean, scale, weights;
+  double bias = 0;
+  bool empty() const { return features.empty(); }
+  /// The embedding model's logit; 0 when the embedding's length is not the model's.
+  double embeddingLogit(const std::vector<float>& embedding) const;
+  /// log(p / (1 - p)) with p clamped to [1e-4, 1 - 1e-4]: the network's scores are often ~0.001.
+  static double scoreLogit(float p);
+  NetworkFeatures featuresOf(const SegmentEvidence& evidence) const;
 };
 
 /// log(p / (1 - p)): -inf for p <= 0, +inf for p >= 1.
@@ -152,6 +194,9 @@ struct Model {
   std::vector<GaussianRatio> shape;     ///< kShapeFeatureNames order
   std::vector<double> colour_llr;       ///< kColourBins: log P(bin | bag) - log P(bin | other)
   std::vector<Combiner> combiners;      ///< one per term subset
+  NetworkTerm network;                  ///< empty in models without the network's terms
+  /// The terms that decide unless others are asked for (kAutoTerms); kAllTerms in models before it.
+  int default_terms = kAllTerms;
   nlohmann::json training;              ///< how it was made (seeds, counts), for the record
 
   int blocksPerSide() const { return window_cells - 1; }
@@ -186,8 +231,11 @@ struct SegmentScore {
   cv::Rect box;           ///< the window in frame pixels
   float shape = 0, colour = 0;
   float margin = 0;       ///< z minus the best z of the frame's other segments (see Combiner)
+  bool network = false;   ///< scored with the network's evidence (else by the combiner without it)
+  NetworkFeatures net;    ///< the network terms when `network`
   float probability = 0;  ///< the combiner's output
   double logit = -1e300;  ///< the same before the sigmoid (for the threshold)
+  double threshold_logit = 0;  ///< the threshold of the combiner that scored it, as a logit
 };
 
 /// What the forest combiner sees of a scored segment (its window's aspect, not the segment box's).
@@ -196,13 +244,22 @@ SegmentDescription describe(const SegmentScore& score, const Segment& seg);
 /// Scores the segments of a frame with a model.
 class Scorer {
  public:
+  /// Throws std::invalid_argument when the model has no combiner for `terms` (or, for network
+  /// terms, no network term or no combiner of the same terms without them).
   Scorer(Model model, int terms = kAllTerms, int min_segment_side_px = 12);
   const Model& model() const { return model_; }
+  /// The combiner of the terms; the one without the network's (fallback) when the terms have none.
   const Combiner& combiner() const { return combiner_; }
+  const Combiner& fallback() const { return fallback_; }
   int terms() const { return terms_; }
+  /// True when `evidence` is what the model's network term was trained on (its features string).
+  bool scores(const NetworkEvidence& evidence) const;
   /// Every segment with a usable box (min side >= min_segment_side_px pixels after clipping) and at
-  /// least the model's min_segment_points.
-  std::vector<SegmentScore> score(const cv::Mat& color, const Segmentation& segmentation) const;
+  /// least the model's min_segment_points. With network terms, the segments the evidence covers
+  /// get them (combiner()); the others, and all of them without evidence (or with evidence the
+  /// model does not score), are scored by fallback().
+  std::vector<SegmentScore> score(const cv::Mat& color, const Segmentation& segmentation,
+                                  const NetworkEvidence* evidence = nullptr) const;
   /// The best z of the templates for one box (the HOG term alone).
   SegmentScore hogTerm(const cv::Mat& color, const cv::Rect& box) const;
   /// Per segment id, the colour-bin histogram of its pixels (label image grid); used by training too.
@@ -212,7 +269,7 @@ class Scorer {
   Model model_;
   int terms_;
   int min_side_;
-  Combiner combiner_;
+  Combiner combiner_, fallback_;
   hog::HogExtractor extractor_;
 };
 

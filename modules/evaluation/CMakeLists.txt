@@ -7,7 +7,7 @@ if(NOT have_parts)
   return()
 endif()
 
-add_library(rgbd_evaluation src/table1.cpp src/report.cpp)
+add_library(rgbd_evaluation src/table1.cpp src/report.cpp src/bands.cpp)
 target_include_directories(rgbd_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_evaluation PUBLIC rgbd_core rgbd_hog_detector nlohmann_json::nlohmann_json)
 

@@ -3,7 +3,7 @@ if(NOT TARGET rgbd_evaluation)
   return()
 endif()
 rgbd_add_test(NAME evaluation_test
-  SOURCES table1_test.cpp report_test.cpp eval_tool_test.cpp
+  SOURCES table1_test.cpp report_test.cpp eval_tool_test.cpp bands_test.cpp
   LIBS rgbd_evaluation
   TIMEOUT 120)
 # The detector tests' synthetic images.

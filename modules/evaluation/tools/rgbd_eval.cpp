@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rgbd/drawing.hpp"
+#include "rgbd/evaluation/bands.hpp"
 #include "rgbd/evaluation/report.hpp"
 #include "rgbd/evaluation/table1.hpp"
 #include "rgbd/hog_detector/detector.hpp"
@@ -163,6 +164,7 @@ struct Evaluation {
   const rgbd::DetectorParams& params;
   std::vector<ModeRun>& runs;
   std::vector<rgbd::ExampleFrame>& examples;
+  rgbd::FrameAppearances& appearances;  ///< each labelled frame's first box: distance, lightness
 };
 
 // Examples: alternately a correct and a missed frame of the first method, while
@@ -230,6 +232,7 @@ void evaluateSequence(const Evaluation& ev, const rgbd::SequenceFolder& seq, Pro
     frame.utime = static_cast<int64_t>(seq.timestamp(i) * 1e6);
     std::vector<cv::Rect> labels;
     for (const rgbd::BoxLabel& l : seq.labels(i)) labels.push_back(l.box);
+    if (!labels.empty()) ev.appearances[{seq.name(), static_cast<int>(i)}] = rgbd::measureLabel(frame, labels.front());
     for (size_t k = 0; k < ev.runs.size(); ++k) runFrame(ev, seq, i, k, frame, labels, shown[k]);
     ++progress.done;
     if (ev.o.progress_s > 0 &&
@@ -281,10 +284,15 @@ void writeText(const std::string& out_dir, const std::string& name, const std::s
 // table1.{json,md,csv}, frames.csv and report.html in --out.
 void writeOutputs(const EvalOptions& o, const rgbd::Table1& t, const std::vector<rgbd::ExampleFrame>& examples,
                   const std::vector<ModeRun>& runs, const rgbd::DetectorParams& params, size_t n_prototypes,
-                  size_t n_sequences, size_t n_frames) {
-  writeText(o.out_dir, "table1.json", t.toJson().dump(2) + "\n");
-  writeText(o.out_dir, "table1.md", t.toMarkdown());
+                  size_t n_sequences, size_t n_frames, const rgbd::FrameAppearances& appearances) {
+  const rgbd::BandEdges edges;
+  const auto bands = rgbd::bandTable(t, appearances, edges);
+  nlohmann::json j = t.toJson();
+  j["bands"] = rgbd::bandJson(bands, t.methods, edges);
+  writeText(o.out_dir, "table1.json", j.dump(2) + "\n");
+  writeText(o.out_dir, "table1.md", t.toMarkdown() + rgbd::bandMarkdown(bands, t.methods, edges));
   writeText(o.out_dir, "table1.csv", t.toCsv());
+  writeText(o.out_dir, "labels.csv", rgbd::appearanceCsv(appearances));
   writeText(o.out_dir, "frames.csv", t.framesCsv());
   std::string notes = "<p>" + std::to_string(n_sequences) + " sequence(s), " + std::to_string(n_frames) +
                       " frames; segmentation mode(s):";
@@ -336,13 +344,14 @@ int main(int argc, char** argv) {
     }
     fs::create_directories(o.out_dir);
     std::vector<rgbd::ExampleFrame> examples;
+    rgbd::FrameAppearances appearances;
     progress.start = progress.last = Clock::now();
-    const Evaluation ev{o, params, runs, examples};
+    const Evaluation ev{o, params, runs, examples, appearances};
     for (const rgbd::SequenceFolder& seq : folders) evaluateSequence(ev, seq, progress);
     sortExamples(examples, folders, o.modes);
     const rgbd::Table1 t = mergedTable(runs);
-    writeOutputs(o, t, examples, runs, params, prototypes.size(), folders.size(), progress.total);
-    std::cout << t.toMarkdown();
+    writeOutputs(o, t, examples, runs, params, prototypes.size(), folders.size(), progress.total, appearances);
+    std::cout << t.toMarkdown() << rgbd::bandMarkdown(rgbd::bandTable(t, appearances, {}), t.methods, {});
     printSkipped(runs);
     return 0;
   } catch (const std::exception& e) {

@@ -52,25 +52,11 @@ std::string SegmenterParams::problem() const {
   return "";
 }
 
-void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& prefix) {
+namespace {
+
+// Fast mode's plane removal (step 1).
+void addPlaneOptions(CLI::App& app, SegmenterParams& p, const std::string& prefix) {
   auto name = [&](const char* n) { return "--" + prefix + n; };
-  app.add_option_function<std::string>(
-         name("mode"), [&p](const std::string& m) { p.paper_mode = (m == "paper"); },
-         "fast (organized grid, planes removed, merging) or paper (k-d tree + union-find, report 3.2)")
-      ->check(CLI::IsMember({"fast", "paper"}))
-      ->default_str("fast");
-  app.add_option(name("distance-threshold"), p.distance_threshold,
-                 "metres between joined neighbours (fast: times max(1, z^2))")->capture_default_str();
-  app.add_option(name("normal-dot-threshold"), p.normal_dot_threshold, "minimum dot product of joined normals")
-      ->capture_default_str();
-  app.add_option(name("normal-reference-depth"), p.normal_reference_depth,
-                 "fast: metres beyond which the normal angle tolerance grows with depth (0 = fixed)")
-      ->capture_default_str();
-  app.add_option(name("lab-threshold"), p.lab_threshold, "maximum CIE76 Lab distance of joined neighbours")
-      ->capture_default_str();
-  app.add_option(name("min-points"), p.min_points, "cloud points; smaller segments are dropped")->capture_default_str();
-  app.add_option(name("max-points"), p.max_points, "cloud points; larger segments are dropped (0 = no limit)")
-      ->capture_default_str();
   app.add_option(name("remove-planes"), p.remove_planes, "fast: remove large planes before segmenting")
       ->capture_default_str();
   app.add_option(name("plane-min-area"), p.plane_min_area, "fast: square metres; smaller planes stay")
@@ -91,6 +77,11 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("plane-face-skips"), p.plane_face_skips,
                  "fast: planes under plane-min-area (object faces) the search looks past before it stops")
       ->capture_default_str();
+}
+
+// Fast mode's merging of adjacent components (step 3, report 5.3).
+void addMergeOptions(CLI::App& app, SegmenterParams& p, const std::string& prefix) {
+  auto name = [&](const char* n) { return "--" + prefix + n; };
   app.add_option(name("merge"), p.merge, "fast: merge adjacent segments across continuous, non-concave boundaries")
       ->capture_default_str();
   app.add_option(name("merge-min-edges"), p.merge_min_edges, "fast: continuous boundary grid edges needed to merge")
@@ -104,6 +95,11 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
       ->capture_default_str();
   app.add_option(name("concavity-tolerance"), p.concavity_tolerance,
                  "fast: (n_p-n_q).(p-q)/|p-q| below minus this is concave")->capture_default_str();
+}
+
+// Fast mode's concave grid edges and the convexity pass that replaces merging.
+void addConvexityOptions(CLI::App& app, SegmenterParams& p, const std::string& prefix) {
+  auto name = [&](const char* n) { return "--" + prefix + n; };
   app.add_option(name("convexity"), p.convexity,
                  "fast: join grid patches across convex or smooth connections, split at concave ones (LCCP on the "
                  "grid; replaces merge)")->capture_default_str();
@@ -130,6 +126,33 @@ void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& p
   app.add_option(name("convex-fragment"), p.convex_fragment,
                  "fast: cloud points; after joining, smaller components join their most-connected neighbour (0 = off)")
       ->capture_default_str();
+}
+
+}  // namespace
+
+void addSegmenterOptions(CLI::App& app, SegmenterParams& p, const std::string& prefix) {
+  auto name = [&](const char* n) { return "--" + prefix + n; };
+  app.add_option_function<std::string>(
+         name("mode"), [&p](const std::string& m) { p.paper_mode = (m == "paper"); },
+         "fast (organized grid, planes removed, merging) or paper (k-d tree + union-find, report 3.2)")
+      ->check(CLI::IsMember({"fast", "paper"}))
+      ->default_str("fast");
+  app.add_option(name("distance-threshold"), p.distance_threshold,
+                 "metres between joined neighbours (fast: times max(1, z^2))")->capture_default_str();
+  app.add_option(name("normal-dot-threshold"), p.normal_dot_threshold, "minimum dot product of joined normals")
+      ->capture_default_str();
+  app.add_option(name("normal-reference-depth"), p.normal_reference_depth,
+                 "fast: metres beyond which the normal angle tolerance grows with depth (0 = fixed)")
+      ->capture_default_str();
+  app.add_option(name("lab-threshold"), p.lab_threshold, "maximum CIE76 Lab distance of joined neighbours")
+      ->capture_default_str();
+  app.add_option(name("min-points"), p.min_points, "cloud points; smaller segments are dropped")->capture_default_str();
+  app.add_option(name("max-points"), p.max_points, "cloud points; larger segments are dropped (0 = no limit)")
+      ->capture_default_str();
+  // The fast mode's groups, in the order --help and --print-config list them.
+  addPlaneOptions(app, p, prefix);
+  addMergeOptions(app, p, prefix);
+  addConvexityOptions(app, p, prefix);
   app.add_option(name("splat-size"), p.splat_size, "paper: metres covered by one point in the label image")
       ->capture_default_str();
 }

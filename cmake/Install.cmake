@@ -35,7 +35,7 @@ install(TARGETS ${RGBD_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 string(REPLACE ";" "\n" programs_text "${RGBD_PROGRAMS}")
 file(WRITE ${CMAKE_BINARY_DIR}/packaging/programs.txt "${programs_text}\n")
 
-# The default model and prototype the build makes (modules/hog-detector, modules/synth).
+# The default model and prototype the build makes (modules/training, modules/synth).
 install(DIRECTORY ${CMAKE_BINARY_DIR}/share/rgbd/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rgbd OPTIONAL)
 
 # Config files: /etc/rgbd. hog-detector.yaml gets the installed model and prototype (the

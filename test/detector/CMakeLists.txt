@@ -10,7 +10,7 @@ rgbd_add_test(NAME hog_detector_node_test
   LABELS integration
   TIMEOUT 60)
 
-# The trainer's library (built with the segmenter and synth modules).
+# The trainer's library (modules/training; built when that module is).
 if(TARGET rgbd_detector_training)
   rgbd_add_test(NAME detector_training_test
     SOURCES training_test.cpp

@@ -1,5 +1,5 @@
-// rgbd-train-detector: learns the whitened-hog model (include/rgbd/hog_detector/whitened.hpp)
-// with the training library (training/include/rgbd/training/trainer.hpp) from the project's
+// rgbd-train-detector: learns the whitened-hog model (rgbd/hog_detector/whitened.hpp)
+// with the training library (rgbd/training/trainer.hpp) from the project's
 // own generated scenes (rendered in process), real sequence folders (composites of real
 // objects in real frames: rgbd-composite), object photos with boxes and masks, and optional
 // prototype photos; or evaluates a model (--evaluate). Deterministic: the same options give

@@ -8,12 +8,12 @@
 # its --evaluate on the held-out side. Prints the pooled found / false-positive figures.
 # HELDOUT_SEEDS (default "1"): more held-out composite seeds give more frames with a bag (pooled
 # on a second line); their bare frames repeat seed 1's, so false positives are counted on seed 1.
-# Usage: scripts/detector-cross-validation.sh OUT_DIR "21 22" [rgbd-train-detector options...]
-# e.g.   scripts/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
+# Usage: modules/training/detector-cross-validation.sh OUT_DIR "21 22" [rgbd-train-detector options...]
+# e.g.   modules/training/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
 # Needs a build (build/bin) and the shared data; ~2 min a fold on 2 cores.
 # RGBD_SEGMENTER_CONFIG: the segmenter YAML the detector trains and is evaluated with (default config/segmenter.yaml).
 set -euo pipefail
-here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)  # the project root
 bin=${RGBD_BUILD_DIR:-$here/build}/bin
 [[ $# -ge 2 ]] || { sed -n '2,14p' "$0"; exit 2; }
 out=$1 seeds=$2

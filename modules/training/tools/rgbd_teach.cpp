@@ -1,6 +1,6 @@
 // rgbd-teach: a whitened-hog model of the user's own object from its photos. The photos (with
 // masks, or cut out by GrabCut) are pasted into real RGB-D frames as rgbd-composite does; the
-// trainer (training/trainer.hpp) learns templates from the photos and composites, and its terms,
+// trainer (rgbd/training/trainer.hpp) learns templates from the photos and composites, and its terms,
 // weights and threshold from other composites and the bare frames; then the model is checked on
 // composites in backgrounds it never saw (every check_every-th background, held out by frame).
 #include <spdlog/spdlog.h>

@@ -11,6 +11,7 @@ add_library(rgbd_detector_training
   src/combiner_fit.cpp
   src/forest_fit.cpp
   src/trainer.cpp
+  src/trainer_calibration.cpp
   src/sources.cpp
   src/evaluate.cpp)
 target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -148,6 +148,24 @@ TEST(Composite, RefusesPlacementsOffTheImageOrTooSmall) {
   EXPECT_NE(why.find("too small"), std::string::npos) << why;
 }
 
+// A photo that would be enlarged more than max_upscale (its resolution counted) is refused; smaller is not.
+TEST(Composite, MaxUpscaleRefusesEnlargingASmallPhoto) {
+  const auto f = floorScene(1.2, 45);
+  const SupportPlane plane = fitOrDie(f);
+  Pose pose;
+  pose.contact_px = {320, 400};
+  CompositeOptions o;
+  BackpackCutout cut = redCutout();
+  std::string why;
+  ASSERT_TRUE(renderComposite(f, plane, cut, pose, o, 1, &why)) << why;
+  o.max_upscale = 2.0;
+  cut.resolution = 8;  // as if each photo pixel were 8 cut-out pixels: far more than 2x
+  EXPECT_FALSE(renderComposite(f, plane, cut, pose, o, 1, &why));
+  EXPECT_NE(why.find("upscaled"), std::string::npos) << why;
+  cut.resolution = 0.01;  // a photo far larger than the bag on screen
+  EXPECT_TRUE(renderComposite(f, plane, cut, pose, o, 1, &why)) << why;
+}
+
 TEST(Composite, SameSeedSameBytesOtherSeedOtherFrame) {
   const auto f = floorScene(1.2, 45);
   const SupportPlane plane = fitOrDie(f);

@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include "rgbd/capture/frame_source.hpp"
+#include "rgbd/composite/cutout.hpp"
 #include "rgbd/composite/paste.hpp"
+#include "rgbd/composite/sequence.hpp"
 #include "rgbd/composite/split.hpp"
 #include "test_support.hpp"
 
@@ -116,13 +118,40 @@ TEST(RealComposite, VisibleBoxLabelAboveTheTable) {
 TEST(Split, TheYamlIsTheIssuesSplit) {
   if (rgbd::test::sharedDataDir().empty()) GTEST_SKIP() << "the shared data is absent";
   const SplitConfig cfg = loadSplitConfig(configPath(), rgbd::test::sharedDataDir());
-  EXPECT_EQ(cfg.train.size(), 33u);
-  EXPECT_EQ(cfg.unseen.size(), 10u);  // mosd/test43.pcd is not organized: left out
+  // 33 + 10 as in issue #15, and the rooms of issue #32 split by room: 5 train (7 entries), 4 unseen.
+  EXPECT_EQ(cfg.train.size(), 33u + 7u);
+  EXPECT_EQ(cfg.unseen.size(), 10u + 4u);  // mosd/test43.pcd is not organized: left out
   for (const auto* list : {&cfg.train, &cfg.unseen})
-    for (const auto& b : *list) {
-      const std::string first = b.path.substr(0, b.path.find(','));
-      EXPECT_TRUE(fs::exists(fs::path(cfg.data_dir) / first)) << b.path;
-    }
+    for (const auto& b : *list)
+      for (size_t start = 0; start < b.path.size();) {  // every file of every pair
+        const size_t end = std::min(b.path.find(';', start), b.path.size());
+        const std::string pair = b.path.substr(start, end - start);
+        for (const std::string& f : {pair.substr(0, pair.find(',')), pair.substr(pair.find(',') + 1)})
+          EXPECT_TRUE(fs::exists(fs::path(cfg.data_dir) / f)) << f;
+        start = end + 1;
+      }
+  // No room on both sides (the rooms' READMEs): the lounge's two frames and NYU's storage room
+  // (001, 003) train, the kitchen's 20 views and NYU's boiler room (002) unseen; each SUN frame a room.
+  const auto side = [&](const std::string& file) {
+    for (const auto& b : cfg.train)
+      if (b.path.find(file) != std::string::npos) return std::string("train");
+    for (const auto& b : cfg.unseen)
+      if (b.path.find(file) != std::string::npos) return std::string("unseen");
+    return std::string("none");
+  };
+  EXPECT_EQ(side("tui-nicr-kinect2-lounge/rgb/001"), "train");
+  EXPECT_EQ(side("tui-nicr-kinect2-lounge/rgb/002"), "train");
+  EXPECT_EQ(side("nyu-metric3d-demo/rgb/001"), "train");
+  EXPECT_EQ(side("nyu-metric3d-demo/rgb/003"), "train");
+  EXPECT_EQ(side("nyu-metric3d-demo/rgb/002"), "unseen");
+  for (int i = 1; i <= 20; ++i) {
+    char f[64];
+    std::snprintf(f, sizeof f, "7scenes-redkitchen-tsdf/rgb/%03d", i);
+    EXPECT_EQ(side(f), "unseen") << f;
+  }
+  EXPECT_EQ(side("sunrgbd-samples/rgb/005"), "none");  // no depth
+  EXPECT_EQ(side("sunrgbd-samples/rgb/006"), "none");  // a probable backpack without a label
+  EXPECT_EQ(cfg.unseen_prototypes.size(), 1u);
   const auto train = loadCutouts(cfg.instances_csv, cfg.unseen_photos, false);
   const auto unseen = loadCutouts(cfg.instances_csv, cfg.unseen_photos, true);
   EXPECT_EQ(train.size(), 12u);
@@ -164,6 +193,58 @@ TEST(Split, TheValidationSplitLiesInsideTheTrainSide) {
     for (const auto& c : *list) EXPECT_EQ(real.unseen_photos.count(c.photo), 0u) << c.name;
 }
 
+// The rooms' image pairs: their intrinsics, a room of several frames, negatives of every frame.
+TEST(Split, RoomsAreImagePairsWithTheirIntrinsics) {
+  if (rgbd::test::sharedDataDir().empty()) GTEST_SKIP() << "the shared data is absent";
+  const SplitConfig cfg = loadSplitConfig(configPath(), rgbd::test::sharedDataDir());
+  const auto find = [&](const std::vector<Background>& list, const std::string& name) -> const Background* {
+    for (const auto& b : list)
+      if (b.name == name) return &b;
+    return nullptr;
+  };
+  const Background* kitchen = find(cfg.unseen, "7scenes-kitchen");
+  ASSERT_NE(kitchen, nullptr);
+  EXPECT_TRUE(kitchen->all_negatives);
+  ASSERT_TRUE(kitchen->camera.has_value());
+  EXPECT_DOUBLE_EQ(kitchen->camera->fx, 585);
+  const auto frames = readBackgroundFrames(*kitchen);
+  ASSERT_EQ(frames.size(), 20u);
+  EXPECT_DOUBLE_EQ(frames[7].camera.cx, 320);
+  EXPECT_EQ(frames[7].depth.at<uint16_t>(240, 320) > 0, true);  // mm, as the pair says
+  const Background* lounge = find(cfg.train, "lounge-kv2-1440");
+  ASSERT_NE(lounge, nullptr);
+  const auto big = readBackgroundFrames(*lounge);  // 1440x1080 at scale 0.5
+  ASSERT_EQ(big.size(), 1u);
+  EXPECT_EQ(big[0].color.size(), cv::Size(720, 540));
+  EXPECT_EQ(big[0].depth.size(), cv::Size(720, 540));
+  EXPECT_DOUBLE_EQ(big[0].camera.fx, 530);
+  EXPECT_DOUBLE_EQ(big[0].camera.cx, 359.75);  // pixel centres stay centres: (720 + 0.5) / 2 - 0.5
+}
+
+// The backpacks the networks never saw: the 32-px photos, cut out by GrabCut inside their box,
+// and the prototype photo.
+TEST(Cutouts, TinyPhotosAndThePrototypeAreCutOut) {
+  if (rgbd::test::sharedDataDir().empty()) GTEST_SKIP() << "the shared data is absent";
+  const SplitConfig cfg = loadSplitConfig(configPath(), rgbd::test::sharedDataDir());
+  const auto unseen = loadTinyCutouts(cfg.tiny_boxes_csv, cfg.tiny_unseen_modulus, true, cfg.tiny_min_side);
+  const auto train = loadTinyCutouts(cfg.tiny_boxes_csv, cfg.tiny_unseen_modulus, false, cfg.tiny_min_side);
+  // 100 unseen and 400 train photos; a box under 20 px or a poor GrabCut leaves some out.
+  EXPECT_GT(unseen.size(), 40u);
+  EXPECT_LT(unseen.size(), 100u);
+  EXPECT_GT(train.size(), 4 * 40u);
+  for (const auto& c : unseen) {
+    EXPECT_TRUE(tinyImageUnseen(c.name + ".JPEG", 5)) << c.name;
+    EXPECT_EQ(c.resolution, 4.0);
+    EXPECT_EQ(c.rgb.size(), c.mask.size());
+    EXPECT_GE(std::min(c.mask.cols, c.mask.rows), 4 * 20 / 2) << c.name;  // at least half the box's side
+  }
+  for (const auto& c : train) EXPECT_FALSE(tinyImageUnseen(c.name + ".JPEG", 5)) << c.name;
+  const BackpackCutout proto = photoCutout(cfg.unseen_prototypes.at(0));
+  EXPECT_EQ(proto.photo, "imagenet_backpack");
+  EXPECT_GT(cv::countNonZero(proto.mask), 0.2 * 375 * 500);  // the bag fills the photo's middle
+  EXPECT_THROW(photoCutout("/nonexistent.jpg"), std::runtime_error);
+}
+
 TEST(Split, BadYamlIsRefusedNamingTheFile) {
   const fs::path dir = fs::temp_directory_path() / ("composite_yaml_" + std::to_string(::getpid()));
   fs::create_directories(dir / "config");
@@ -184,6 +265,10 @@ TEST(Split, BadYamlIsRefusedNamingTheFile) {
   expectThrow("data_dir: d\nbackpacks: {instances: a.csv, unseen_photos: []}\ntiny: {boxes: b, unseen_modulus: 5}\n"
               "backgrounds: {train: [a.pcd], unseen: [a.pcd]}\n", "listed twice");
   expectThrow("data_dir: [d\n", "");
+  const std::string head = "data_dir: d\nbackpacks: {instances: a.csv, unseen_photos: []}\ntiny: {boxes: b, unseen_modulus: 5}\n";
+  expectThrow(head + "backgrounds: {train: [{path: \"c.png,d.png\", fx: 500}], unseen: []}\n", "fx needs fy, cx and cy");
+  expectThrow(head + "backgrounds: {train: [{path: \"c.png,d.png\", scale: 2}], unseen: []}\n", "scale must be in (0, 1]");
+  expectThrow(head + "backgrounds: {train: [{path: \"c.png,d.png\", negatives: 3}], unseen: []}\n", "negatives is 'all'");
   EXPECT_THROW(loadSplitConfig((dir / "missing.yaml").string()), std::runtime_error);
   // data_dir is relative to the project root, the yaml folder's parent.
   std::ofstream(yaml) << "data_dir: ../data\nbackpacks: {instances: a.csv, unseen_photos: [p]}\n"

@@ -42,7 +42,7 @@ bool writeSequence(const Background& b, const std::vector<BackpackCutout>& cutou
   }
   SequenceOptions so;
   so.composites = run.frames;
-  so.negatives = run.negatives;
+  so.negatives = b.all_negatives ? std::max(run.negatives, static_cast<int>(frames.size())) : run.negatives;
   so.seed = run.seed;
   so.composite = run.options;
   const SequenceResult r = writeCompositeSequence(run.out, b.name, frames, cutouts, so);
@@ -75,6 +75,27 @@ void listSplit(const SplitConfig& c, const std::vector<BackpackCutout>& cutouts,
   std::cout << "backpacks-32px: n % " << c.tiny_unseen_modulus << (unseen ? " == 0" : " != 0") << "\n";
 }
 
+// The cut-outs of the --instances kinds, in the order given; throws on an unknown kind.
+std::vector<BackpackCutout> loadInstances(const SplitConfig& cfg, const std::string& kinds, bool unseen) {
+  std::vector<BackpackCutout> out;
+  std::stringstream ss(kinds);
+  for (std::string kind; std::getline(ss, kind, ',');) {
+    std::vector<BackpackCutout> more;
+    if (kind == "coco") {
+      more = loadCutouts(cfg.instances_csv, cfg.unseen_photos, unseen, cfg.excluded_photos);
+    } else if (kind == "tiny") {
+      more = loadTinyCutouts(cfg.tiny_boxes_csv, cfg.tiny_unseen_modulus, unseen, cfg.tiny_min_side);
+    } else if (kind == "prototype") {
+      if (!unseen) throw std::runtime_error("--instances prototype: the prototypes are on the unseen side only");
+      for (const std::string& p : cfg.unseen_prototypes) more.push_back(photoCutout(p));
+    } else {
+      throw std::runtime_error("--instances: unknown kind '" + kind + "' (coco, tiny, prototype)");
+    }
+    out.insert(out.end(), more.begin(), more.end());
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,7 +105,7 @@ int main(int argc, char** argv) {
   Run run;
   std::string split = "train", config = rgbd::configDir() + "/composite.yaml", data_dir;
   bool list = false;
-  std::string sheet_path;
+  std::string sheet_path, instances = "coco";
   int sheet_tiles = 12;
   app.add_option("--split", split, "train or unseen (config/composite.yaml says which is which)")
       ->check(CLI::IsMember({"train", "unseen"}));
@@ -99,6 +120,14 @@ int main(int argc, char** argv) {
   app.add_option("--sheet", sheet_path, "also write a contact sheet PNG (colour + depth of composites) here");
   app.add_option("--sheet-tiles", sheet_tiles, "about this many tiles: the first composite of every n-th sequence")
       ->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--max-upscale", run.options.max_upscale,
+                 "refuse placements that enlarge the cut-out more than this (0 = no limit; e.g. 2.5 for the 32-px "
+                 "photos, which then stand far away)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--instances", instances,
+                 "which backpacks, a comma list: coco (backpacks/, with masks), tiny (backpacks-32px/ of the split, "
+                 "cut out by GrabCut), prototype (the unseen side's novel.unseen_prototypes, GrabCut)")
+      ->capture_default_str();
   app.add_flag("--list", list, "print the split's instances and backgrounds, then exit");
   if (const int rc = rgbd::parseCommandLine(app, argc, argv); rc >= 0) return rc;
   run.unseen = split == "unseen";
@@ -108,8 +137,8 @@ int main(int argc, char** argv) {
   try {
     cfg = loadSplitConfig(config, data_dir);
     if (!fs::is_directory(cfg.data_dir)) throw std::runtime_error("data dir " + cfg.data_dir + " does not exist");
-    cutouts = loadCutouts(cfg.instances_csv, cfg.unseen_photos, run.unseen, cfg.excluded_photos);
-    if (cutouts.empty()) throw std::runtime_error(cfg.instances_csv + ": no instance in the " + split + " split");
+    cutouts = loadInstances(cfg, instances, run.unseen);
+    if (cutouts.empty()) throw std::runtime_error("no " + instances + " instance in the " + split + " split");
   } catch (const std::exception& e) {
     std::cerr << "rgbd-composite: " << e.what() << "\n";
     return 1;

@@ -198,6 +198,9 @@ std::optional<Composite> renderComposite(const RgbdFrame& bg, const SupportPlane
   if (!cam.project(p, ub, vb) || !cam.project(top, ut, vt)) return refuse("the object is behind the camera");
   const double h_px = std::hypot(ut - ub, vt - vb);
   if (h_px < o.min_box_px) return refuse("too small (" + std::to_string(h_px) + " px tall)");
+  const double upscale = h_px * cut.resolution / (pose.lying ? cut.mask.cols : cut.mask.rows);
+  if (o.max_upscale > 0 && upscale > o.max_upscale)
+    return refuse("the cut-out would be upscaled " + std::to_string(upscale) + "x");
   Sprite s;
   const cv::Point2d up((ut - ub) / h_px, (vt - vb) / h_px);
   if (!placeSprite(cut, pose, {ub, vb}, up, h_px, bg.color.size(), s)) return refuse("off the image");

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "rgbd/capture/frame_source.hpp"
@@ -39,6 +40,22 @@ std::vector<size_t> cutoutOrder(size_t n, uint64_t seed) {
   return order;
 }
 
+// A frame resized by s (colour by area, depth by nearest: no depth between surfaces), its
+// intrinsics with it (pixel centres stay centres).
+RgbdFrame scaled(const RgbdFrame& f, double s) {
+  RgbdFrame out = f;
+  const cv::Size size(static_cast<int>(std::lround(f.color.cols * s)), static_cast<int>(std::lround(f.color.rows * s)));
+  cv::resize(f.color, out.color, size, 0, 0, cv::INTER_AREA);
+  cv::resize(f.depth, out.depth, size, 0, 0, cv::INTER_NEAREST);
+  out.camera.fx = f.camera.fx * s;
+  out.camera.fy = f.camera.fy * s;
+  out.camera.cx = (f.camera.cx + 0.5) * s - 0.5;
+  out.camera.cy = (f.camera.cy + 0.5) * s - 0.5;
+  out.camera.width = size.width;
+  out.camera.height = size.height;
+  return out;
+}
+
 }  // namespace
 
 std::vector<RgbdFrame> readBackgroundFrames(const Background& b) {
@@ -46,11 +63,15 @@ std::vector<RgbdFrame> readBackgroundFrames(const Background& b) {
   so.uri = b.uri;
   so.depth_units_per_metre = b.depth_units_per_metre;
   so.realtime = false;
+  if (b.camera) {
+    so.camera = *b.camera;
+    so.camera_given = true;
+  }
   std::vector<RgbdFrame> frames;
   try {
     auto source = capture::openSource(so);
     RgbdFrame f;
-    while (source->next(f)) frames.push_back(f);
+    while (source->next(f)) frames.push_back(b.scale < 1 ? scaled(f, b.scale) : f);
   } catch (const std::exception& e) {
     throw std::runtime_error("background " + b.name + ": " + e.what());
   }

@@ -11,12 +11,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// "C,D" or "C,D;C,D;..." (pairs of one background) with each file resolved against the data dir.
 std::string uriOf(const std::string& path, const fs::path& data_dir) {
-  const size_t comma = path.find(',');
-  if (comma != std::string::npos) {
-    const std::string a = (data_dir / path.substr(0, comma)).string();
-    const std::string b = (data_dir / path.substr(comma + 1)).string();
-    return (fs::path(a).extension() == ".ppm" ? "nyu:" : "pair:") + a + "," + b;
+  if (path.find(',') != std::string::npos) {
+    std::string pairs;
+    bool nyu = false;
+    for (size_t start = 0; start <= path.size();) {
+      const size_t end = std::min(path.find(';', start), path.size());
+      const std::string pair = path.substr(start, end - start);
+      const size_t comma = pair.find(',');
+      if (comma == std::string::npos) throw std::runtime_error("'" + pair + "' is not COLOR,DEPTH");
+      const std::string a = (data_dir / pair.substr(0, comma)).string();
+      nyu = fs::path(a).extension() == ".ppm";
+      pairs += (pairs.empty() ? "" : ";") + a + "," + (data_dir / pair.substr(comma + 1)).string();
+      start = end + 1;
+    }
+    return (nyu ? "nyu:" : "pair:") + pairs;
   }
   const fs::path p = data_dir / path;
   if (p.extension() == ".pcd") return "pcd:" + p.string();
@@ -28,11 +38,32 @@ Background background(const YAML::Node& node, const fs::path& data_dir, const st
   if (node.IsScalar()) {
     b.path = node.as<std::string>();
   } else if (node.IsMap() && node["path"]) {
-    b.path = node["path"].as<std::string>();
+    if (node["path"].IsSequence()) {
+      for (const auto& pair : node["path"]) b.path += (b.path.empty() ? "" : ";") + pair.as<std::string>();
+    } else {
+      b.path = node["path"].as<std::string>();
+    }
     if (node["name"]) b.name = node["name"].as<std::string>();
     if (node["depth_units_per_metre"]) b.depth_units_per_metre = node["depth_units_per_metre"].as<double>();
+    if (node["fx"]) {
+      if (!node["fy"] || !node["cx"] || !node["cy"]) throw std::runtime_error(where + ": fx needs fy, cx and cy");
+      CameraModel cam;
+      cam.fx = node["fx"].as<double>();
+      cam.fy = node["fy"].as<double>();
+      cam.cx = node["cx"].as<double>();
+      cam.cy = node["cy"].as<double>();
+      if (!(cam.fx > 0) || !(cam.fy > 0)) throw std::runtime_error(where + ": fx and fy must be positive");
+      b.camera = cam;
+    }
+    if (node["scale"]) b.scale = node["scale"].as<double>();
+    if (!(b.scale > 0 && b.scale <= 1)) throw std::runtime_error(where + ": scale must be in (0, 1]");
+    if (node["negatives"]) {
+      if (node["negatives"].as<std::string>() != "all") throw std::runtime_error(where + ": negatives is 'all' or absent");
+      b.all_negatives = true;
+    }
   } else {
-    throw std::runtime_error(where + ": a background is a path or {path, name, depth_units_per_metre}");
+    throw std::runtime_error(where + ": a background is a path or {path, name, depth_units_per_metre, fx, fy, cx, cy, "
+                                     "scale, negatives}");
   }
   if (b.name.empty()) b.name = fs::path(b.path.substr(0, b.path.find(','))).stem().string();
   b.uri = uriOf(b.path, data_dir);
@@ -71,6 +102,10 @@ SplitConfig loadSplitConfig(const std::string& yaml_path, const std::string& dat
     c.tiny_boxes_csv = (data / tiny["boxes"].as<std::string>()).string();
     c.tiny_unseen_modulus = tiny["unseen_modulus"].as<int>();
     if (c.tiny_unseen_modulus < 2) throw std::runtime_error("tiny.unseen_modulus must be >= 2");
+    if (tiny["min_side"]) c.tiny_min_side = tiny["min_side"].as<int>();
+    if (c.tiny_min_side < 1 || c.tiny_min_side > 32) throw std::runtime_error("tiny.min_side must be in 1..32");
+    if (const YAML::Node novel = root["novel"]; novel && novel["unseen_prototypes"])
+      for (const auto& p : novel["unseen_prototypes"]) c.unseen_prototypes.push_back((data / p.as<std::string>()).string());
     c.train = backgrounds(root["backgrounds"]["train"], data, "backgrounds.train");
     c.unseen = backgrounds(root["backgrounds"]["unseen"], data, "backgrounds.unseen");
   } catch (const YAML::Exception& e) {

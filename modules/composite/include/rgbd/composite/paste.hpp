@@ -30,6 +30,9 @@ struct CompositeOptions {
   int min_box_px = 12;              ///< both sides of the visible box at least this (pixels)
   double max_outside_fraction = 0.1;  ///< of the cut-out's pixels allowed outside the image
   int max_tries = 40;               ///< placements tried before giving up
+  /// > 0: a placement that would enlarge the photo (BackpackCutout::resolution) more than this is refused (a 32-px photo
+  /// looks like a bag only where a bag is that small: far away). 0 = no limit.
+  double max_upscale = 0;
   double z_tolerance_m = 0.01;      ///< pasted shows where z < real + tolerance + 2 sigma(z) (contact rows)
   double min_gain = 0.6;            ///< colour gain range (towards the background's local brightness)
   double max_gain = 1.3;

@@ -1,9 +1,12 @@
 #pragma once
 // The split of the real material into train and unseen, read from config/composite.yaml:
 // the one source of truth that rgbd-composite, the trainer and the README follow.
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "rgbd/camera_model.hpp"
 
 namespace rgbd::composite {
 
@@ -13,6 +16,11 @@ struct Background {
   std::string path;                     ///< as in the yaml, relative to the data dir
   std::string uri;                      ///< for rgbd::capture::openSource, absolute paths
   double depth_units_per_metre = 1000;  ///< image pairs' depth value per metre (TUM: 5000)
+  /// Image pairs' intrinsics (keys fx, fy, cx, cy; pixels of the image as stored), when the yaml
+  /// gives them; else the source's default (525, 525, centre).
+  std::optional<CameraModel> camera;
+  double scale = 1;                     ///< frames resized by this factor, intrinsics with them
+  bool all_negatives = false;           ///< `negatives: all`: every frame is also written bare
 };
 
 struct SplitConfig {
@@ -26,10 +34,17 @@ struct SplitConfig {
   bool trainPhoto(const std::string& stem) const { return !unseen_photos.count(stem) && !excluded_photos.count(stem); }
   std::string tiny_boxes_csv;          ///< data_dir/backpacks-32px/boxes.csv
   int tiny_unseen_modulus = 5;         ///< n02769748_<n>.JPEG is unseen when n % modulus == 0
+  int tiny_min_side = 20;              ///< tiny photos whose box is narrower (pixels) are not composited
+  /// Photos without a mask (cut out by GrabCut) of backpacks that are not COCO images, so that the
+  /// COCO-trained networks never saw them (optional key novel.unseen_prototypes): unseen only.
+  std::vector<std::string> unseen_prototypes;
   std::vector<Background> train, unseen;
   const std::vector<Background>& backgrounds(bool unseen_split) const { return unseen_split ? unseen : train; }
 };
 
+/// A background's entry: a path (.pcd: an organized cloud; a folder: its *_rgb/*_depth pairs), or
+/// {path, name, depth_units_per_metre, fx, fy, cx, cy, scale, negatives} where path is "COLOR,DEPTH"
+/// (an image pair; .ppm: the NYU raw frame) or a list of such pairs (one room's frames).
 /// Reads the yaml. data_dir comes from data_dir_override when not empty, else from the yaml's
 /// data_dir, relative to the project root (the parent of the yaml's folder). Throws
 /// std::runtime_error "FILE: reason" on a missing file, a missing or bad key, a background in

@@ -41,6 +41,9 @@ set(RGBD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 # Where the shared pretrained networks live (the network stage's evidence is off without them).
 get_filename_component(shared_models "${CMAKE_SOURCE_DIR}/../shared/models" ABSOLUTE)
 set(RGBD_SHARED_MODELS_DIR "${shared_models}" CACHE PATH "Folder of the shared pretrained networks")
+# The network dnn-detector, rgbd-eval and the trainer use by default (YOLOX-Nano, Apache-2.0).
+set(RGBD_DEFAULT_NETWORK "${RGBD_SHARED_MODELS_DIR}/yolox-nano/yolox_nano.onnx" CACHE FILEPATH
+    "The network dnn-detector and the trainer use by default")
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)

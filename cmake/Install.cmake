@@ -41,7 +41,7 @@ install(DIRECTORY ${CMAKE_BINARY_DIR}/share/rgbd/ DESTINATION ${CMAKE_INSTALL_DA
 # Config files: /etc/rgbd. hog-detector.yaml gets the installed model and prototype (the
 # compiled-in defaults point into the build tree); the other files go as they are.
 file(GLOB config_files ${CMAKE_SOURCE_DIR}/config/*.yaml)
-list(REMOVE_ITEM config_files ${CMAKE_SOURCE_DIR}/config/hog-detector.yaml)
+list(REMOVE_ITEM config_files ${CMAKE_SOURCE_DIR}/config/hog-detector.yaml ${CMAKE_SOURCE_DIR}/config/dnn-detector.yaml)
 install(FILES ${config_files} ${CMAKE_SOURCE_DIR}/config/systemd/rgbd.env DESTINATION ${RGBD_INSTALL_CONFIG_DIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/labels DESTINATION ${RGBD_INSTALL_CONFIG_DIR})
 # Units, sysctl file and hog-detector.yaml hold install paths: cmake/InstallStaged.cmake
@@ -51,6 +51,7 @@ install(CODE "
   set(RGBD_STAGE_DIR \"${CMAKE_BINARY_DIR}/packaging/stage\")
   set(RGBD_INSTALL_CONFIG_DIR \"${RGBD_INSTALL_CONFIG_DIR}\")
   set(RGBD_DATA_DIR \"${CMAKE_INSTALL_DATADIR}/rgbd\")
+  set(RGBD_INSTALLED_NETWORK \"${RGBD_INSTALLED_NETWORK}\")
   include(\"${CMAKE_SOURCE_DIR}/cmake/InstallStaged.cmake\")")
 
 # Docs: the README, docs/ and each module's README (as <module>.md), the systemd notes.

@@ -32,5 +32,17 @@ file(WRITE "${RGBD_STAGE_DIR}/hog-detector.yaml" "${text}
 model: ${prefix}/${RGBD_DATA_DIR}/whitened_hog_model.json
 prototype: [${prefix}/${RGBD_DATA_DIR}/prototype_backpack.png]
 ")
+# dnn-detector's compiled-in network is the build's (../shared/models): the installed config names
+# the package's copy (or, when the build had none, says so: the node then runs without it).
+file(READ "${RGBD_SOURCE_DIR}/config/dnn-detector.yaml" text)
+if(RGBD_INSTALLED_NETWORK)
+  set(network_line "network: ${prefix}/${RGBD_DATA_DIR}/${RGBD_INSTALLED_NETWORK}")
+else()
+  set(network_line "# network: none was built into the package; give one with network: FILE")
+endif()
+file(WRITE "${RGBD_STAGE_DIR}/dnn-detector.yaml" "${text}
+# Installed: the package's network (the compiled-in default is the build tree's).
+${network_line}
+")
 file(INSTALL DESTINATION "${RGBD_INSTALL_CONFIG_DIR}" TYPE FILE PERMISSIONS ${readable}
-     FILES "${RGBD_STAGE_DIR}/hog-detector.yaml")
+     FILES "${RGBD_STAGE_DIR}/hog-detector.yaml" "${RGBD_STAGE_DIR}/dnn-detector.yaml")

@@ -11,6 +11,10 @@ modules:
     # Paper mode's segments come seconds after their frame: keep 256 frames (~8.5 s
     # at 30 Hz) waiting for them, or none can be joined.
     command: [hog-detector, --join-frames, "256"]
+  - name: dnn-detector
+    # The network's evidence (its config/dnn-detector.yaml); slower than the sensor, it takes the
+    # newest frame, and hog-detector waits for it at most --evidence-wait-ms.
+    command: [dnn-detector]
   - name: segmenter
     command: [segmenter, --mode, "{mode}"]
   - name: cloud-filter

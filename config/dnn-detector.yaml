@@ -7,7 +7,7 @@ context: 1.6        # crop side = this x the longer side of the segment's box
 min-crop-px: 32     # frame pixels
 min-points: 100     # segments of fewer cloud points are not looked at (the model's min_segment_points)
 min-side: 12        # pixels; nor boxes thinner than this
-max-segments: 12    # a frame's segments looked at, largest extent nearest 0.3 m first
+max-segments: 8     # a frame's segments looked at, those nearest a backpack's size first (two largest extents)
 min-iou: 0.3        # a network box speaks for a segment when it overlaps the segment's box this much
 batch: 4            # crops per forward pass
 threads: 1          # OpenCV threads; the network runs at whatever rate one core gives it (latest frame first)

@@ -25,3 +25,9 @@ segments-channel: RGBD_SEGMENTS
 detections-channel: RGBD_DETECTIONS
 join-frames: 8
 join-segments: 2
+# dnn-detector's evidence (the network's terms of the model): while the network is alive (evidence in
+# the last evidence-alive-s), a frame waits up to evidence-wait-ms for its evidence, else it is scored
+# without the network's terms. "" as the channel: never.
+evidence-channel: RGBD_EVIDENCE
+evidence-wait-ms: 50
+evidence-alive-s: 2

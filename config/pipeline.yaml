@@ -22,6 +22,10 @@ modules:
     # --prototype PHOTO for a real object (default: the generated bag);
     # with paper mode add --join-frames 256: its segments come seconds after their frame.
     command: [hog-detector]
+  - name: dnn-detector
+    # The network's evidence per segment (YOLOX-Nano; config/dnn-detector.yaml). Without the
+    # network file it runs idle and says the evidence is off; hog-detector then decides without it.
+    command: [dnn-detector]
   - name: segmenter
     command: [segmenter]               # --mode paper for the report's kd-tree + union-find
   - name: cloud-filter

@@ -1,9 +1,8 @@
 # dnn-detector: a COCO-trained network's evidence per segment (OpenCV's dnn module, CPU), as a
 # library with no LCM (rgbd_dnn_detector), its node (rgbd_dnn_detector_node) and the program.
-# The network file stays in ../shared/models (never committed); the package installs it.
-set(RGBD_DEFAULT_NETWORK "${RGBD_SHARED_MODELS_DIR}/yolox-nano/yolox_nano.onnx" CACHE FILEPATH
-    "The network dnn-detector and the trainer use by default")
-add_library(rgbd_dnn_detector src/coco_network.cpp src/segment_evidence.cpp)
+# The network file stays in ../shared/models (never committed; RGBD_DEFAULT_NETWORK, top
+# CMakeLists.txt); the package installs it with its LICENSE.
+add_library(rgbd_dnn_detector src/coco_network.cpp src/segment_evidence.cpp src/options.cpp)
 target_include_directories(rgbd_dnn_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rgbd_dnn_detector PUBLIC rgbd_core ${OpenCV_LIBS})
 target_compile_definitions(rgbd_dnn_detector PRIVATE RGBD_DEFAULT_NETWORK="${RGBD_DEFAULT_NETWORK}")

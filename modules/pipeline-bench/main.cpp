@@ -42,6 +42,7 @@ struct Recorder {
 const std::map<std::string, std::string> kOutputChannel = {{"kinect-capture", kFrameChannel},
                                                            {"cloud-filter", kCloudChannel},
                                                            {"segmenter", kSegmentsChannel},
+                                                           {"dnn-detector", "RGBD_EVIDENCE"},
                                                            {"hog-detector", kDetectionsChannel}};
 
 // A generated TUM sequence folder (made once): replayed from memory by

@@ -1,9 +1,9 @@
 # training: learns the whitened-hog model (the hog-detector stage's model file) from generated
 # scenes (synth) and real composites (composite: the split), segmented by the offline pipeline.
 # It composes those modules; the detector stage links none of it.
-rgbd_modules_configured(have_parts ${RGBD_PIPELINE_MODULES} hog-detector synth composite)
+rgbd_modules_configured(have_parts ${RGBD_PIPELINE_MODULES} hog-detector dnn-detector synth composite)
 if(NOT have_parts)
-  message(STATUS "training: skipped, and with it rgbd-train-detector, rgbd-teach and the default model (needs the pipeline, cloud-filter, segmenter, hog-detector, synth and composite modules)")
+  message(STATUS "training: skipped, and with it rgbd-train-detector, rgbd-teach and the default model (needs the pipeline, cloud-filter, segmenter, hog-detector, dnn-detector, synth and composite modules)")
   return()
 endif()
 
@@ -12,10 +12,12 @@ add_library(rgbd_detector_training
   src/forest_fit.cpp
   src/trainer.cpp
   src/trainer_calibration.cpp
+  src/trainer_network.cpp
   src/sources.cpp
   src/evaluate.cpp)
 target_include_directories(rgbd_detector_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_pipeline PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
+target_link_libraries(rgbd_detector_training PUBLIC rgbd_hog_detector rgbd_pipeline rgbd_dnn_detector
+                      PRIVATE rgbd_synth rgbd_composite spdlog::spdlog)
 
 # rgbd-train-detector: the trainer's command line (the default model below) and --evaluate.
 add_executable(rgbd-train-detector tools/rgbd_train_detector.cpp)
@@ -61,12 +63,20 @@ else()
   message(WARNING "training: no real data at ${RGBD_SHARED_DATA_DIR} (or no rgbd-composite): the default "
                   "model is trained on generated scenes only and will not find real backpacks")
 endif()
+# The network's terms (issue #32): the calibration frames get dnn-detector's evidence, made as
+# config/dnn-detector.yaml says, when the network file is there (else a model without them).
+set(network_args --dnn-config ${CMAKE_SOURCE_DIR}/config/dnn-detector.yaml)
+set(network_depends ${CMAKE_SOURCE_DIR}/config/dnn-detector.yaml)
+if(EXISTS ${RGBD_DEFAULT_NETWORK})
+  list(APPEND network_args --network ${RGBD_DEFAULT_NETWORK})
+  list(APPEND network_depends ${RGBD_DEFAULT_NETWORK})
+endif()
 add_custom_command(OUTPUT ${default_model}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${share}
   ${real_steps}
   COMMAND rgbd-train-detector --out ${default_model}
           --filter-config ${CMAKE_SOURCE_DIR}/config/cloud-filter.yaml
-          --segmenter-config ${CMAKE_SOURCE_DIR}/config/segmenter.yaml ${real_args}
-  DEPENDS rgbd-train-detector ${train_configs} ${real_depends}
+          --segmenter-config ${CMAKE_SOURCE_DIR}/config/segmenter.yaml ${real_args} ${network_args}
+  DEPENDS rgbd-train-detector ${train_configs} ${real_depends} ${network_depends}
   COMMENT "Training the default whitened-hog model ${default_model}")
 add_custom_target(default-model ALL DEPENDS ${default_model})

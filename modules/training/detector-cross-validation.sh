@@ -12,6 +12,8 @@
 # e.g.   modules/training/detector-cross-validation.sh out/cv-forest "21 22 23 24" --combiner forest --fp-weight 4
 # Needs a build (build/bin) and the shared data; ~2 min a fold on 2 cores.
 # RGBD_SEGMENTER_CONFIG: the segmenter YAML the detector trains and is evaluated with (default config/segmenter.yaml).
+# CALIB_TINY=1: each calibration seed also composites the fit side's 32-px photos far away
+# (--instances tiny --max-upscale 2.5) into the calibration, as the build does.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)  # the project root
 bin=${RGBD_BUILD_DIR:-$here/build}/bin
@@ -33,7 +35,17 @@ cfg, out, data = sys.argv[1], sys.argv[2], sys.argv[3]
 text = open(cfg).read()
 unseen_photos = re.findall(r'^    - (\S+)', text[text.index('unseen_photos:'):text.index('tiny:')], re.M)
 bg = text[text.index('backgrounds:'):]
-train = [t.split('#')[0].strip() for t in re.findall(r'^    - (.*)$', bg[bg.index('train:'):bg.index('unseen:')], re.M)]
+# The train list's entries: a line "    - ..." and the lines indented under it (an entry may span lines).
+train, entry = [], None
+for line in bg[bg.index('train:'):bg.index('unseen:')].split('\n')[1:]:
+    code = line.split('#')[0].rstrip() if '"' not in line.split('#')[0] else line.rstrip()
+    if line.startswith('    - '):
+        if entry is not None: train.append(entry)
+        entry = code[6:].strip()
+    elif entry is not None and line.startswith('      ') and code.strip():
+        entry += ' ' + code.strip()
+if entry is not None: train.append(entry)
+train = [re.sub(r'\s*#[^"]*$', '', t) for t in train]
 instances = open(out + '/train.list').read().split('instances:')[1].split('\n')[0].split()
 photos = []
 for i in instances:
@@ -65,6 +77,11 @@ for k in 0 1 2 3 4; do
   for s in 11 $seeds; do
     composite $f-fit-$s --split train --config $f.yaml --seed $s
     [[ $s == 11 ]] || calib+=("$f-fit-$s")
+    if [[ $s != 11 && ${CALIB_TINY:-0} == 1 ]]; then
+      composite $f-fit-tiny-$s --split train --config $f.yaml --seed $s --instances tiny --max-upscale 2.5 \
+        --negatives-per-background 0
+      calib+=("$f-fit-tiny-$s")
+    fi
   done
   composite $f-heldout --split unseen --config $f.yaml --seed 1
   "$bin/rgbd-train-detector" --out $f.json --split-config $f.yaml --real-templates $f-fit-11 --real-calib "${calib[@]}" \

@@ -82,7 +82,7 @@ TEST(NetworkTerm, ModelFileKeepsTheNetworkAndTheDefaultTerms) {
   EXPECT_THROW(w::Scorer(plain, w::kEveryTerm), std::invalid_argument);
 }
 
-TEST(NetworkTerm, SegmentsTheNetworkSawGetItsTermsTheOthersTheCombinerWithout) {
+TEST(NetworkTerm, WithEvidenceTheSegmentsTheNetworkSawAreScoredWithoutItTheCombinerWithout) {
   const cv::Mat proto = rgbd::detector_test::texturedImage({96, 128}, 11);
   const w::Scorer scorer(networkModel(), w::kEveryTerm);
   cv::Mat scene = rgbd::detector_test::smoothBackground({640, 480});
@@ -102,7 +102,7 @@ TEST(NetworkTerm, SegmentsTheNetworkSawGetItsTermsTheOthersTheCombinerWithout) {
   ev.segments = {evidenceFor(2, 0.5f, 5.0f)};  // segment 1 was not looked at
   const auto both = scorer.score(scene, seg, &ev);
   EXPECT_FALSE(both[0].network);
-  EXPECT_DOUBLE_EQ(both[0].logit, plain[0].logit);
+  EXPECT_LT(both[0].logit, -1e299);  // not among the segments the network looked at: no candidate
   EXPECT_TRUE(both[1].network);
   EXPECT_NEAR(both[1].logit, -8.0 + both[1].hog + 2 * 1.5, 1e-6);
   EXPECT_DOUBLE_EQ(both[1].threshold_logit, 0.0);  // logit(0.5)

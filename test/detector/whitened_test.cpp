@@ -486,10 +486,10 @@ TEST(WhitenedHog, DefaultModelOnGeneratedScenes) {
 }
 
 // The default model on the unseen side of config/composite.yaml's split: real backpacks it never
-// saw, pasted into real frames it never saw (corridor, office floor, TUM office, 7 mOSD tables),
-// and those frames without a backpack. Measured (session 6): 0.367 found, no false positive in
-// the 10 frames without one. The bounds below are that level with a margin of 2 frames; issue
-// #15's target (0.9 found) is not reached yet.
+// saw, pasted into real frames it never saw (corridor, office floor, TUM office, 7 mOSD tables and
+// the 4 unseen rooms), and those frames without a backpack (the rooms' every frame). The model
+// decides with its default terms (the network's evidence too, when it has them and the network
+// file is there). Measured: docs/RESULTS.md; the bounds are that level with a margin of ~2 frames.
 TEST(WhitenedHog, DefaultModelOnUnseenRealComposites) {
   const std::string bin = rgbd::test::binDir();
   const std::string data = rgbd::test::sharedDataDir();
@@ -510,11 +510,11 @@ TEST(WhitenedHog, DefaultModelOnUnseenRealComposites) {
                                       "/config/cloud-filter.yaml --segmenter-config " + src +
                                       "/config/segmenter.yaml --evaluate " + model + " " + dir.str() + "/unseen/* 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const EvaluateRow all = allRow(r.output, 60);
+  const EvaluateRow all = allRow(r.output, 84);
   ASSERT_TRUE(all.present) << r.output;
-  EXPECT_EQ(all.bagless, 10) << r.output;
-  EXPECT_GE(all.found, 0.33) << r.output;
-  EXPECT_LE(all.fp_rate, 0.1) << r.output;
+  EXPECT_EQ(all.bagless, 33) << r.output;
+  EXPECT_GE(all.found, 0.45) << r.output;
+  EXPECT_LE(all.fp_rate, 0.2) << r.output;
 }
 
 }  // namespace

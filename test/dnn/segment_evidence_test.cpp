@@ -55,8 +55,8 @@ TEST(EvidenceExtractor, LooksAtBagSizedSegmentsFirstAndSkipsSmallOnes) {
   const rgbd::NetworkEvidence e = ex.compute(tumRgb(tum), seg);
   EXPECT_EQ(e.num_segments, 5);
   ASSERT_EQ(e.segments.size(), 2u);
-  EXPECT_EQ(e.segments[0].segment_id, 2);  // |log(0.35 / 0.3)| < |log(0.25 / 0.3)|
-  EXPECT_EQ(e.segments[1].segment_id, 5);
+  EXPECT_EQ(e.segments[0].segment_id, 5);  // extents 0.25, 0.125: nearer a bag's 0.20, 0.145 than 0.35, 0.175
+  EXPECT_EQ(e.segments[1].segment_id, 2);
   EXPECT_EQ(e.network, "yolox_nano.onnx");
   EXPECT_NE(e.features.find("crop128 context1.6"), std::string::npos) << e.features;
   EXPECT_GT(e.network_ms, 0.0);
@@ -120,7 +120,7 @@ TEST(EvidenceExtractor, BadParametersAndAMissingNetworkAreOneLineErrors) {
   p.crop_px = 128;
   p.max_segments = 0;
   EXPECT_NE(checkEvidenceParams(p).find("max_segments"), std::string::npos);
-  p.max_segments = 12;
+  p.max_segments = 8;
   try {
     EvidenceExtractor ex(p);
     FAIL() << "no error";

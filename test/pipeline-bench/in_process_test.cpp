@@ -2,14 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "rgbd/config.hpp"
 #include "rgbd/pipeline_bench/in_process.hpp"
 
 TEST(InProcess, EveryStageCostsSomethingAndItsMessagesAddToIt) {
   const auto cost = rgbd::bench::inProcessCosts("synthetic:seg09-floor?frames=6", false, 6, rgbd::configDir());
-  ASSERT_EQ(cost.size(), 4u);
-  for (const char* stage : {"cloud-filter", "segmenter", "hog-detector"}) {
+  // dnn-detector is there when its network file is (../shared/models).
+  const bool network = cost.count("dnn-detector") > 0;
+  ASSERT_EQ(cost.size(), network ? 5u : 4u);
+  std::vector<const char*> stages{"cloud-filter", "segmenter", "hog-detector"};
+  if (network) stages.push_back("dnn-detector");
+  for (const char* stage : stages) {
     SCOPED_TRACE(stage);
     ASSERT_TRUE(cost.count(stage));
     const rgbd::bench::StageCost& c = cost.at(stage);

@@ -13,37 +13,6 @@
 
 namespace rgbd {
 
-void addDnnNodeOptions(CLI::App& app, DnnNodeOptions& o) {
-  app.add_option("--frame-channel", o.frame_channel, "Input frames")->capture_default_str();
-  app.add_option("--segments-channel", o.segments_channel, "Input segments")->capture_default_str();
-  app.add_option("--evidence-channel", o.evidence_channel, "Output evidence (rgbd::segment_evidence_list_t)")
-      ->capture_default_str();
-  app.add_option("--join-frames", o.join_frames, "Frames kept waiting for their segments")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
-}
-
-void addEvidenceOptions(CLI::App& app, dnn::EvidenceParams& p) {
-  app.add_option("--network", p.network, "The COCO-trained YOLOX ONNX file (default: the build's, " +
-                                             dnn::defaultNetworkPath() + ")");
-  app.add_option("--crop-px", p.crop_px, "Network input side of a segment's crop (a multiple of 32)")
-      ->capture_default_str();
-  app.add_option("--context", p.context, "Crop side = this x the longer side of the segment's box")
-      ->capture_default_str();
-  app.add_option("--min-crop-px", p.min_crop_px, "Smallest crop side, frame pixels")->capture_default_str();
-  app.add_option("--min-points", p.min_points, "Segments of fewer cloud points are not looked at")
-      ->capture_default_str();
-  app.add_option("--min-side", p.min_side_px, "Nor those whose box is thinner (pixels)")->capture_default_str();
-  app.add_option("--max-segments", p.max_segments,
-                 "At most this many segments a frame (largest extent nearest 0.3 m first)")
-      ->capture_default_str();
-  app.add_option("--min-iou", p.min_iou, "IoU of a network box with the segment's box to speak for it")
-      ->capture_default_str();
-  app.add_option("--batch", p.batch, "Crops per forward pass")->capture_default_str();
-  app.add_option("--threads", p.threads, "OpenCV threads for the network (0 = OpenCV's default)")
-      ->capture_default_str();
-}
-
 struct DnnNode::Impl {
   using Joiner = FrameJoiner<frame_t, segment_list_t>;
   // Each joined pair travels with its receipt time, so the status latency is receipt to publish.

@@ -13,7 +13,10 @@ namespace rgbd::dnn {
 namespace {
 
 constexpr int kChannels = kEmbeddingLength / 4;
-constexpr double kBagExtentM = 0.3;  // the segments looked at first have their largest extent nearest this
+// A backpack's segment size, as the default model's shape term measured it on its calibration bags:
+// log of the two largest extents (2 sqrt(eigenvalue), metres), mean and sd. The stage looks at the
+// segments nearest it first.
+constexpr double kBagLogExtent[2] = {-1.59, -1.93}, kBagLogExtentSd[2] = {0.20, 0.26};
 
 // Per channel, the mean (or max) of a stride's features over the cells whose centre is in `box`
 // (input pixels); the nearest cell when none is.
@@ -46,7 +49,14 @@ std::vector<const Segment*> candidates(const Segmentation& seg, cv::Size frame, 
     if (s.num_points < p.min_points || std::min(box.width, box.height) < p.min_side_px) continue;
     out.push_back(&s);
   }
-  const auto misfit = [](const Segment* s) { return std::abs(std::log(std::max(1e-3f, s->extent.x()) / kBagExtentM)); };
+  const auto misfit = [](const Segment* s) {
+    double d2 = 0;
+    for (int k = 0; k < 2; ++k) {
+      const double z = (std::log(std::max(1e-3f, s->extent[k])) - kBagLogExtent[k]) / kBagLogExtentSd[k];
+      d2 += z * z;
+    }
+    return d2;
+  };
   std::stable_sort(out.begin(), out.end(), [&](const Segment* a, const Segment* b) { return misfit(a) < misfit(b); });
   if (out.size() > static_cast<size_t>(p.max_segments)) out.resize(static_cast<size_t>(p.max_segments));
   return out;

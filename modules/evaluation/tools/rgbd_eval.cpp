@@ -13,9 +13,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rgbd/dnn_detector/options.hpp"
 #include "rgbd/drawing.hpp"
 #include "rgbd/evaluation/bands.hpp"
 #include "rgbd/evaluation/report.hpp"
@@ -78,12 +80,14 @@ struct ModeRun {
   std::unique_ptr<rgbd::FrameSegmenter> segmenter;
   std::unique_ptr<rgbd::HogDetector> detector;
   std::unique_ptr<rgbd::Table1Builder> table;
-  double seg_ms = 0, det_ms = 0;
+  double seg_ms = 0, det_ms = 0, net_ms = 0;
 };
 
 struct EvalOptions {
   rgbd::DetectorOptions detector;
   rgbd::FrameSegmenterOptions segmenter;
+  std::string dnn_config;   ///< dnn-detector's YAML ("" = config/dnn-detector.yaml)
+  std::string network;      ///< overrides its network file
   std::string out_dir, title = "rgbd-eval: Table 1";
   std::vector<std::string> sequences, modes;
   int max_frames = 0, examples_per = 2;
@@ -94,6 +98,11 @@ struct EvalOptions {
 void addEvalOptions(CLI::App& app, EvalOptions& o) {
   rgbd::addDetectorOptions(app, o.detector);
   rgbd::addFrameSegmenterOptions(app, o.segmenter);
+  app.add_option("--dnn-config", o.dnn_config,
+                 "dnn-detector YAML: how the network's evidence is made when the model has network terms (default "
+                 "config/dnn-detector.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--network", o.network, "the network file (default: the dnn-detector YAML's, else the build's)");
   app.add_option("--out", o.out_dir, "Output folder: table1.json, table1.md, table1.csv, frames.csv, report.html (and drawings with --draw)")
       ->required();
   app.add_option("--modes", o.modes,
@@ -144,6 +153,25 @@ std::vector<ModeRun> makeRuns(const EvalOptions& o, const rgbd::DetectorParams& 
   return runs;
 }
 
+// The network's evidence, when the deciding model has network terms: made as dnn-detector makes it
+// (its YAML), so the model scores it. Without the network file the evaluation runs without it.
+std::unique_ptr<rgbd::dnn::EvidenceExtractor> makeEvidence(const EvalOptions& o, const rgbd::HogDetector& detector) {
+  const rgbd::whitened::Scorer* scorer = detector.scorer();
+  if (!scorer || !(scorer->terms() & rgbd::whitened::kNetworkTerms)) return nullptr;
+  rgbd::dnn::EvidenceParams p = rgbd::loadEvidenceParams(o.dnn_config);
+  if (!o.network.empty()) p.network = o.network;
+  if (p.network.empty()) p.network = rgbd::dnn::defaultNetworkPath();
+  if (!fs::exists(p.network)) {
+    spdlog::warn("no network at {}: the network's evidence is off (whitened-hog scores without its terms)", p.network);
+    return nullptr;
+  }
+  auto ex = std::make_unique<rgbd::dnn::EvidenceExtractor>(p);
+  if (ex->features() != scorer->model().network.features)
+    spdlog::warn("the network's evidence is made as '{}', the model was trained on '{}': it is not scored",
+                 ex->features(), scorer->model().network.features);
+  return ex;
+}
+
 size_t framesToRun(const rgbd::SequenceFolder& seq, int max_frames) {
   return max_frames > 0 ? std::min(seq.size(), static_cast<size_t>(max_frames)) : seq.size();
 }
@@ -163,6 +191,7 @@ struct Evaluation {
   const EvalOptions& o;
   const rgbd::DetectorParams& params;
   std::vector<ModeRun>& runs;
+  rgbd::dnn::EvidenceExtractor* evidence;  ///< the network's, when the model has network terms (else nullptr)
   std::vector<rgbd::ExampleFrame>& examples;
   rgbd::FrameAppearances& appearances;  ///< each labelled frame's first box: distance, lightness
 };
@@ -198,10 +227,14 @@ void runFrame(const Evaluation& ev, const rgbd::SequenceFolder& seq, size_t i, s
   const auto t0 = Clock::now();
   const rgbd::Segmentation segmentation = r.segmenter->compute(frame);
   const auto t1 = Clock::now();
-  const rgbd::DetectionList list = r.detector->detect(frame, segmentation);
+  std::optional<rgbd::NetworkEvidence> evidence;
+  if (ev.evidence) evidence = ev.evidence->compute(frame.color, segmentation);
   const auto t2 = Clock::now();
+  const rgbd::DetectionList list = r.detector->detect(frame, segmentation, evidence ? &*evidence : nullptr);
+  const auto t3 = Clock::now();
   r.seg_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-  r.det_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  r.net_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  r.det_ms += std::chrono::duration<double, std::milli>(t3 - t2).count();
   r.table->addFrame(list, labels, seq.timestamp(i));
   const std::string tag = k == 0 ? "" : "-" + r.mode;
   const std::string rel = seq.name() + "/" + seq.frameName(i) + tag + ".png";
@@ -222,7 +255,7 @@ void evaluateSequence(const Evaluation& ev, const rgbd::SequenceFolder& seq, Pro
   if (!seq.hasLabels()) spdlog::warn("{}: no labels.csv; its frames cannot be scored", seq.path());
   for (ModeRun& r : ev.runs) {
     r.table->beginSequence(seq.name(), seq.hasLabels());
-    r.seg_ms = r.det_ms = 0;
+    r.seg_ms = r.det_ms = r.net_ms = 0;
   }
   std::vector<std::vector<int>> shown(ev.runs.size(), std::vector<int>(2, 0));  // [run][correct?]
   const size_t n = framesToRun(seq, ev.o.max_frames);
@@ -245,7 +278,9 @@ void evaluateSequence(const Evaluation& ev, const rgbd::SequenceFolder& seq, Pro
   for (const ModeRun& r : ev.runs)
     std::cout << seq.name() << (ev.runs.size() > 1 ? " [" + r.mode + "]" : "") << ": " << n
               << " frames, segmentation " << (n ? r.seg_ms / n : 0) << " ms/frame, detection "
-              << (n ? r.det_ms / n : 0) << " ms/frame\n";
+              << (n ? r.det_ms / n : 0) << " ms/frame"
+              << (ev.evidence ? ", network " + std::to_string(n ? r.net_ms / n : 0) + " ms/frame" : std::string())
+              << "\n";
   spdlog::info("{} done: {}/{} frames ({:.0f}%), elapsed {}, ETA {}", seq.name(), progress.done, progress.total,
                progress.percent(), duration(progress.elapsed()), progress.eta());
 }
@@ -335,6 +370,7 @@ int main(int argc, char** argv) {
     const rgbd::DetectorParams params = o.detector.resolve();
     const std::vector<rgbd::Prototype> prototypes = o.detector.loadPrototypes();
     std::vector<ModeRun> runs = makeRuns(o, params, prototypes);
+    const std::unique_ptr<rgbd::dnn::EvidenceExtractor> evidence = makeEvidence(o, *runs.front().detector);
     // Open every folder first: a bad one fails before a long run, and the total is known.
     std::vector<rgbd::SequenceFolder> folders;
     Progress progress;
@@ -346,7 +382,7 @@ int main(int argc, char** argv) {
     std::vector<rgbd::ExampleFrame> examples;
     rgbd::FrameAppearances appearances;
     progress.start = progress.last = Clock::now();
-    const Evaluation ev{o, params, runs, examples, appearances};
+    const Evaluation ev{o, params, runs, evidence.get(), examples, appearances};
     for (const rgbd::SequenceFolder& seq : folders) evaluateSequence(ev, seq, progress);
     sortExamples(examples, folders, o.modes);
     const rgbd::Table1 t = mergedTable(runs);

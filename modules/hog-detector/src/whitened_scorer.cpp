@@ -207,12 +207,12 @@ std::vector<SegmentScore> Scorer::score(const cv::Mat& color, const Segmentation
   for (size_t i = 0; i < out.size(); ++i) {
     SegmentScore& s = out[i];
     s.margin = (terms_ & kHogTerm) ? static_cast<float>(margins[i]) : 0.0f;
-    // Without the network's evidence, no network term: a segment the network has not seen is not
-    // one it found nothing in.
-    const bool network = s.network || !(terms_ & kNetworkTerms);
-    const Combiner& c = network ? combiner_ : fallback_;
-    if ((terms_ & kNetworkTerms) && !(terms_ & kAllTerms) && !s.network) {
-      s.logit = -1e300;  // network terms alone: nothing to score this segment with
+    // A frame with the network's evidence: the segments it looked at (the bag-sized ones) are scored
+    // with its terms, the others are not candidates. A frame without: the combiner without them.
+    const bool with_network = (terms_ & kNetworkTerms) && usable;
+    const Combiner& c = with_network ? combiner_ : fallback_;
+    if ((with_network && !s.network) || ((terms_ & kNetworkTerms) && !(terms_ & kAllTerms) && !usable)) {
+      s.logit = -1e300;  // not a candidate
     } else if (c.forest.empty()) {
       s.logit = c.logit(s.hog, s.shape, s.colour, s.margin, s.net);
     } else {

@@ -4,8 +4,10 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -13,6 +15,8 @@
 #include "rgbd/cloud_codec.hpp"
 #include "rgbd/cloud_filter/cloud_filter.hpp"
 #include "rgbd/config.hpp"
+#include "rgbd/dnn_detector/options.hpp"
+#include "rgbd/dnn_detector/segment_evidence.hpp"
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/hog_detector/detector_node.hpp"
 #include "rgbd/hog_detector/options.hpp"
@@ -91,6 +95,11 @@ std::map<std::string, StageCost> inProcessCosts(const std::string& source_uri, b
   CloudFilter filter(filter_params);
   Segmenter segmenter(segmenter_params);
   const std::unique_ptr<HogDetector> detector = nodeDetector(config_dir);
+  // The network's evidence as dnn-detector makes it (its YAML), when its network file is there.
+  std::unique_ptr<dnn::EvidenceExtractor> network;
+  if (dnn::EvidenceParams p = loadEvidenceParams(config_dir + "/dnn-detector.yaml");
+      std::filesystem::exists(p.network.empty() ? dnn::defaultNetworkPath() : p.network))
+    network = std::make_unique<dnn::EvidenceExtractor>(p);
   const FrameEncoding raw{ColorEncoding::kRaw, 90, DepthEncoding::kRaw, 1};
   // Second pass: each stage as its node runs it, message in and message out.
   std::map<std::string, StageCost> cost;
@@ -98,6 +107,7 @@ std::map<std::string, StageCost> inProcessCosts(const std::string& source_uri, b
   StageCost& filtering = cost["cloud-filter"];
   StageCost& segmenting = cost["segmenter"];
   StageCost& detecting = cost["hog-detector"];
+  StageCost* evidence_cost = network ? &cost["dnn-detector"] : nullptr;
   FilteredCloud cloud, received;
   // The first frames warm the caches, the heap and OpenCV's tables, as a node's first frames do.
   const size_t warmup = std::min<size_t>(5, input.size() / 4);
@@ -119,7 +129,17 @@ std::map<std::string, StageCost> inProcessCosts(const std::string& source_uri, b
     io = 0;
     const RgbdFrame seen = timed(io, [&] { return decodeColour(messageOf<frame_t>(frame_bytes)); });
     const Segmentation segs = timed(io, [&] { return fromMessage(messageOf<segment_list_t>(seg_bytes)); });
-    const DetectionList list = timed(detecting.algorithm_ms, [&] { return detector->detect(seen, segs); });
+    std::optional<NetworkEvidence> evidence;
+    if (network) {
+      double net_io = io;  // the same decoded frame and segments as hog-detector's (each node decodes its own)
+      const NetworkEvidence e = timed(evidence_cost->algorithm_ms, [&] { return network->compute(seen.color, segs); });
+      const std::vector<uint8_t> e_bytes = timed(net_io, [&] { return bytesOf(toMessage(e)); });
+      evidence_cost->with_messages_ms += net_io;
+      evidence = timed(io, [&] { return fromMessage(messageOf<segment_evidence_list_t>(e_bytes)); });
+    }
+    const DetectionList list = timed(detecting.algorithm_ms, [&] {
+      return detector->detect(seen, segs, evidence ? &*evidence : nullptr);
+    });
     timed(io, [&] { return bytesOf(toMessage(list)); });
     detecting.with_messages_ms += io;
   }

@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
 #include "rgbd/detection_metrics.hpp"
+#include "rgbd/dnn_detector/options.hpp"
 #include "rgbd/hog_detector/detector.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
 #include "rgbd/sequence_folder.hpp"
@@ -24,11 +26,17 @@ EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<
   rgbd::DetectorParams params;
   params.methods = {rgbd::DetectionMethod::kWhitenedHog};
   params.whitened_model = model_path;
-  params.whitened_terms = w::parseTerms(terms);
+  params.whitened_terms = terms == "auto" ? w::kAutoTerms : w::parseTerms(terms);
   params.whitened_threshold = options.threshold;
   params.whitened_min_side_px = options.min_side_px;
   rgbd::HogDetector detector(params);
   rgbd::FrameSegmenter segmenter(segmenter_params);
+  std::unique_ptr<rgbd::dnn::EvidenceExtractor> evidence;
+  if ((detector.scorer()->terms() & w::kNetworkTerms) && options.network != "off") {
+    rgbd::dnn::EvidenceParams p = rgbd::loadEvidenceParams(options.dnn_config);
+    if (!options.network.empty()) p.network = options.network;
+    evidence = std::make_unique<rgbd::dnn::EvidenceExtractor>(p);
+  }
   EvaluationTotals all;
   std::cout << "| sequence | labelled frames | found | frames without a bag | false positives there | false "
                "positives, all frames |\n|---|---|---|---|---|---|\n";
@@ -39,8 +47,12 @@ EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<
       rgbd::RgbdFrame frame = seq.load(i);
       frame.seq = static_cast<int64_t>(i);
       const rgbd::Segmentation seg = segmenter.compute(frame);
+      const auto n0 = std::clock();
+      std::optional<rgbd::NetworkEvidence> net;
+      if (evidence) net = evidence->compute(frame.color, seg);
       const auto c0 = std::clock();
-      const rgbd::DetectionList list = detector.detect(frame, seg);
+      all.network_ms += 1000.0 * static_cast<double>(c0 - n0) / CLOCKS_PER_SEC;
+      const rgbd::DetectionList list = detector.detect(frame, seg, net ? &*net : nullptr);
       all.cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       std::vector<cv::Rect> labels;
       for (const auto& l : seq.labels(i)) labels.push_back(l.box);
@@ -88,8 +100,11 @@ EvaluationTotals evaluateModel(const std::string& model_path, const std::vector<
   all.threshold = detector.whitenedThreshold();
   std::printf("| all | %d | %.3f | %d | %.3f | %.3f |\n", all.labelled, all.foundFraction(), all.bagless,
               all.falsePositivesPerEmptyFrame(), all.frames ? static_cast<double>(all.fp) / all.frames : 0.0);
-  std::printf("whitened-hog (%s, threshold %.3f): %.2f ms CPU per frame (detection only, %d frames)\n", terms.c_str(),
-              all.threshold, all.frames ? all.cpu_ms / all.frames : 0.0, all.frames);
+  std::printf("whitened-hog (%s, threshold %.3f): %.2f ms CPU per frame (detection only, %d frames)",
+              w::termsName(detector.scorer()->terms()).c_str(), all.threshold, all.frames ? all.cpu_ms / all.frames : 0.0,
+              all.frames);
+  if (evidence) std::printf("; the network's evidence %.2f ms CPU per frame", all.network_ms / std::max(1, all.frames));
+  std::printf("\n");
   std::fflush(stdout);
   return all;
 }

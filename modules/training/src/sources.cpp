@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -14,6 +15,16 @@
 #include "rgbd/synth/generator.hpp"
 
 namespace rgbd::training {
+
+namespace {
+// The network's evidence of a calibration frame, when there is a network.
+std::optional<NetworkEvidence> evidenceOf(dnn::EvidenceExtractor* extractor, const cv::Mat& color,
+                                          const Segmentation& seg) {
+  if (!extractor) return std::nullopt;
+  return extractor->compute(color, seg);
+}
+}  // namespace
+
 
 namespace {
 
@@ -88,7 +99,8 @@ int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, 
   return n;
 }
 
-int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes) {
+int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes,
+                                  dnn::EvidenceExtractor* evidence) {
   int n = 0;
   for (int seed : scenes.seeds)
     for (const std::string& name : scenes.presets)
@@ -106,8 +118,10 @@ int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, c
           synth::SynthFrame f = gen.render(i);
           f.frame.seq = trainer.calibrationFrames();
           // The bag-less copy is the same room: the same scene.
-          trainer.addCalibrationFrame(f.frame.color, segmenter.compute(f.frame), boxesOf(f.labels), false,
-                                      name + "@" + std::to_string(seed));
+          const Segmentation seg = segmenter.compute(f.frame);
+          const std::optional<NetworkEvidence> e = evidenceOf(evidence, f.frame.color, seg);
+          trainer.addCalibrationFrame(f.frame.color, seg, boxesOf(f.labels), false, name + "@" + std::to_string(seed),
+                                      {}, e ? &*e : nullptr);
         }
       }
   return n;
@@ -118,9 +132,12 @@ std::vector<std::string> compositePhotos(const std::string& folder, size_t frame
   if (!std::filesystem::exists(csv)) return std::vector<std::string>(frames);
   std::vector<std::string> photos;
   for (const auto& f : readCsv(csv, 3)) {
+    // A COCO cut-out is named <photo>_<annotation id>; a 32-px photo or a prototype is its own photo.
     const std::string& instance = f[2];
     const size_t cut = instance.rfind('_');
-    photos.push_back(instance == "-" || cut == std::string::npos ? "" : instance.substr(0, cut));
+    if (instance == "-") photos.push_back("");
+    else if (instance.rfind("coco", 0) == 0 && cut != std::string::npos) photos.push_back(instance.substr(0, cut));
+    else photos.push_back(instance);
   }
   if (photos.size() != frames)
     throw std::runtime_error("'" + csv + "': " + std::to_string(photos.size()) + " rows for " + std::to_string(frames) +
@@ -151,15 +168,18 @@ std::string sceneName(const std::string& folder) {
 }
 }  // namespace
 
-int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder) {
+int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder,
+                               dnn::EvidenceExtractor* evidence) {
   const SequenceFolder seq = SequenceFolder::open(folder);
   const std::vector<std::string> photos = compositePhotos(folder, seq.size());
   for (size_t i = 0; i < seq.size(); ++i) {
     RgbdFrame frame = seq.load(i);
     frame.seq = static_cast<int64_t>(i);
     // Composites of one background made with other seeds are the same scene: the folder's name.
-    trainer.addCalibrationFrame(frame.color, segmenter.compute(frame), boxesOf(seq.labels(i)), true,
-                                sceneName(folder), photos[i]);
+    const Segmentation seg = segmenter.compute(frame);
+    const std::optional<NetworkEvidence> e = evidenceOf(evidence, frame.color, seg);
+    trainer.addCalibrationFrame(frame.color, seg, boxesOf(seq.labels(i)), true, sceneName(folder), photos[i],
+                                e ? &*e : nullptr);
   }
   return static_cast<int>(seq.size());
 }

@@ -28,7 +28,8 @@ std::vector<double> colourLogRatio(const std::vector<double>& bag_counts, const 
 }
 
 void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg, const std::vector<cv::Rect>& labels,
-                                  bool real, const std::string& scene, const std::string& photo) {
+                                  bool real, const std::string& scene, const std::string& photo,
+                                  const NetworkEvidence* evidence) {
   if (!templates_built_) throw std::logic_error("addCalibrationFrame() before buildTemplates()");
   const int fi = static_cast<int>(frames_.size());
   int group = static_cast<int>(std::find(scenes_.begin(), scenes_.end(), scene) - scenes_.begin());
@@ -36,7 +37,13 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     group = static_cast<int>(scenes_.size());
     scenes_.push_back(scene.empty() ? "#" + std::to_string(fi) : scene);
   }
+  if (evidence && evidence->features != options_.network_features)
+    throw std::invalid_argument("calibration evidence made as '" + evidence->features + "', the trainer expects '" +
+                                options_.network_features + "'");
   frames_.push_back({!labels.empty(), real, group});
+  frames_.back().evidence = evidence != nullptr;
+  frames_.back().photo = photo;
+  counts_.calib_evidence_frames += evidence != nullptr;
   const auto hists = w::Scorer::colourHistograms(color, seg);
   // Cross-fitting: an object from a known photo is scored without that photo's positives.
   const w::Scorer* scorer = hog_only_.get();
@@ -61,6 +68,13 @@ void Trainer::addCalibrationFrame(const cv::Mat& color, const Segmentation& seg,
     smp.shape_features = w::shapeFeatures(sg);
     smp.hist = hists[k];
     smp.segment = w::describe(s, sg);
+    if (const SegmentEvidence* e = evidence ? evidence->find(sg.id) : nullptr) {
+      smp.has_evidence = true;
+      smp.net = {0, w::NetworkTerm::scoreLogit(e->backpack), w::NetworkTerm::scoreLogit(e->handbag),
+                 w::NetworkTerm::scoreLogit(e->suitcase)};
+      smp.embedding = e->embedding;
+      ++counts_.evidence_segments;
+    }
     samples_.push_back(std::move(smp));
   }
 }
@@ -254,6 +268,7 @@ w::Model Trainer::finish(nlohmann::json record) {
   fitTerms();
   nlohmann::json subsets = nlohmann::json::array();
   fitCombiners(subsets);
+  fitNetworkTerm(subsets);
   record["background_frames"] = counts_.background_frames;
   record["positives"] = counts_.generated_positives;
   record["calib_frames"] = counts_.calib_frames;
@@ -261,6 +276,13 @@ w::Model Trainer::finish(nlohmann::json record) {
   record["calib_bag_segments"] = counts_.bag_segments;
   record["calib_other_segments"] = counts_.other_segments;
   record["subsets"] = subsets;
+  if (!model_.network.empty()) {
+    record["network_features"] = options_.network_features;
+    record["network_ridge"] = options_.network_ridge;
+    record["network_folds"] = options_.network_folds;
+    record["calib_evidence_frames"] = counts_.calib_evidence_frames;
+    record["evidence_segments"] = counts_.evidence_segments;
+  }
   if (options_.photo_folds > 0) {
     record["photo_folds"] = options_.photo_folds;
     record["calib_cross_fitted_frames"] = counts_.calib_cross_fitted;

@@ -10,12 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
 #include "rgbd/composite/sequence.hpp"
 #include "rgbd/config.hpp"
+#include "rgbd/dnn_detector/options.hpp"
 #include "rgbd/training/evaluate.hpp"
 #include "rgbd/training/sources.hpp"
 #include "rgbd/training/trainer.hpp"
@@ -180,6 +182,14 @@ int teach(const Config& cfg) {
   t::TrainerOptions options;
   options.clusters = 0;  // no generated scenes: their bags are not this object
   options.objective.fp_weight = cfg.fp_weight;
+  // The network's evidence, as dnn-detector makes it, when the network is there: its embedding
+  // learns this object from the composites (its backpack score does not know it).
+  std::unique_ptr<rgbd::dnn::EvidenceExtractor> evidence;
+  if (const rgbd::dnn::EvidenceParams p = rgbd::loadEvidenceParams();
+      std::filesystem::exists(p.network.empty() ? rgbd::dnn::defaultNetworkPath() : p.network)) {
+    evidence = std::make_unique<rgbd::dnn::EvidenceExtractor>(p);
+    options.network_features = evidence->features();
+  }
   t::Trainer trainer(options);
   t::addPhotoPositives(trainer, boxes);
   for (const std::string& seq : folders.templates) t::addFolderTemplateFrames(trainer, seq, true);
@@ -187,7 +197,7 @@ int teach(const Config& cfg) {
 
   step(clock, 4, "terms, weights and threshold (" + std::to_string(folders.calib.size()) + " sequences)");
   rgbd::FrameSegmenter segmenter(cfg.segmenter.load());
-  for (const std::string& seq : folders.calib) t::addFolderCalibrationFrames(trainer, segmenter, seq);
+  for (const std::string& seq : folders.calib) t::addFolderCalibrationFrames(trainer, segmenter, seq, evidence.get());
   nlohmann::json record = {{"tool", "rgbd-teach"},       {"object", cfg.name},
                            {"photos", cfg.photos},       {"masks", cfg.masks},
                            {"seed", cfg.seed},           {"composites_per_background", cfg.composites},

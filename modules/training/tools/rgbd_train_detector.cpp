@@ -9,9 +9,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "rgbd/dnn_detector/options.hpp"
 #include "rgbd/hog_detector/prototype.hpp"
 #include "rgbd/sequence_folder.hpp"
 #include "rgbd/training/evaluate.hpp"
@@ -32,7 +34,8 @@ struct Config {
   bool generated_templates = true, bagless_copies = true, generated_negatives = false;
   t::TrainerOptions trainer;
   rgbd::FrameSegmenterOptions segmenter;
-  std::string evaluate_model, evaluate_terms = "hog,shape,colour";
+  std::string evaluate_model, evaluate_terms = "auto";
+  std::string network, dnn_config;  ///< the network's evidence: its file ("off" = none) and dnn-detector's YAML
   std::vector<std::string> evaluate_dirs;
   double evaluate_threshold = -1;
   bool per_frame = false;
@@ -209,12 +212,33 @@ void addCombinerOptions(CLI::App& app, Config& c) {
       ->check(CLI::Range(2, 20));
 }
 
+// The network's terms (issue #32): the evidence is made as dnn-detector makes it (its YAML).
+void addNetworkOptions(CLI::App& app, Config& c) {
+  t::TrainerOptions& o = c.trainer;
+  app.add_option("--network", c.network,
+                 "The network whose evidence the calibration frames get (default: dnn-detector's YAML's, else the "
+                 "build's; absent or 'off': a model without network terms)");
+  app.add_option("--dnn-config", c.dnn_config, "dnn-detector YAML: how the evidence is made (default config/dnn-detector.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--network-ridge", o.network_ridge, "Ridge of the embedding's logistic model (standardised values)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--network-folds", o.network_folds,
+                 "The embedding logits of the calibration are cross-fitted in this many folds by scene x by photo")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 20));
+  app.add_option("--default-terms", o.default_terms,
+                 "The terms that decide by default (the model's default_terms): auto = all, the network's too")
+      ->capture_default_str();
+}
+
 void addEvaluateOptions(CLI::App& app, Config& c) {
   app.add_option("--evaluate", c.evaluate_model,
                  "Instead of training: run this model on the sequence folders given after it and print, per folder, "
                  "the fraction of labelled frames found and the false positives per frame without a bag")
       ->check(CLI::ExistingFile);
-  app.add_option("--evaluate-terms", c.evaluate_terms, "--evaluate: terms (as hog-detector --whitened-terms)")
+  app.add_option("--evaluate-terms", c.evaluate_terms,
+                 "--evaluate: terms (as hog-detector --whitened-terms; auto = the model's default)")
       ->capture_default_str();
   app.add_option("--evaluate-threshold", c.evaluate_threshold, "--evaluate: threshold (< 0 = the model's)")
       ->capture_default_str();
@@ -249,6 +273,20 @@ void firstPass(t::Trainer& trainer, const Config& c, const t::GeneratedScenes& s
   trainer.buildTemplates();
 }
 
+// The network's evidence for the calibration frames (nullptr: none, the model gets no network term).
+std::unique_ptr<rgbd::dnn::EvidenceExtractor> networkEvidence(const Config& c) {
+  if (c.network == "off") return nullptr;
+  rgbd::dnn::EvidenceParams p = rgbd::loadEvidenceParams(c.dnn_config);
+  if (!c.network.empty()) p.network = c.network;
+  if (p.network.empty()) p.network = rgbd::dnn::defaultNetworkPath();
+  if (!std::filesystem::exists(p.network)) {
+    if (!c.network.empty()) throw std::runtime_error("model '" + p.network + "': no such file");
+    spdlog::warn("no network at {}: the model is trained without the network's terms", p.network);
+    return nullptr;
+  }
+  return std::make_unique<rgbd::dnn::EvidenceExtractor>(p);
+}
+
 int train(const Config& c) {
   const auto t_start = std::clock();
   std::vector<std::string> presets = c.presets.empty() ? rgbd::synth::presetNames() : splitList(c.presets);
@@ -260,6 +298,8 @@ int train(const Config& c) {
     throw std::invalid_argument("nothing to calibrate on: give --calib-seeds or --real-calib");
   t::TrainerOptions options = c.trainer;
   if (!c.generated_templates || tseeds.empty()) options.clusters = 0;
+  const std::unique_ptr<rgbd::dnn::EvidenceExtractor> evidence = networkEvidence(c);
+  if (evidence) options.network_features = evidence->features();
   t::Trainer trainer(options);
   nlohmann::json record = {{"tool", "rgbd-train-detector"}, {"template_seeds", tseeds},   {"calib_seeds", cseeds},
                            {"frames_per_preset", c.frames}, {"presets", presets},         {"photos", c.photos},
@@ -275,9 +315,12 @@ int train(const Config& c) {
   if (!c.real_template_dirs.empty()) record["real_template_dirs"] = c.real_template_dirs;
   if (!c.real_background_dirs.empty()) record["real_background_dirs"] = c.real_background_dirs;
   // Second pass: the calibration frames, segmented as the pipeline does.
-  if (!cseeds.empty()) t::addGeneratedCalibrationFrames(trainer, segmenter, {presets, cseeds, c.frames, c.bagless_copies});
+  if (!cseeds.empty())
+    t::addGeneratedCalibrationFrames(trainer, segmenter, {presets, cseeds, c.frames, c.bagless_copies}, evidence.get());
   for (const std::string& dir : c.real_calib_dirs)
-    for (const std::string& seq : t::expandSequenceFolders(dir)) t::addFolderCalibrationFrames(trainer, segmenter, seq);
+    for (const std::string& seq : t::expandSequenceFolders(dir))
+      t::addFolderCalibrationFrames(trainer, segmenter, seq, evidence.get());
+  if (evidence) record["network"] = std::filesystem::path(evidence->params().network).filename().string();
   if (!c.real_calib_dirs.empty()) record["real_calib_dirs"] = c.real_calib_dirs;
   // Every calibration segment's raw terms, to study combiners outside the tool (README).
   if (const char* dump = std::getenv("RGBD_TRAIN_DUMP")) trainer.writeSamples(dump);
@@ -299,6 +342,7 @@ int main(int argc, char** argv) {
   addTemplateOptions(app, c);
   addThresholdOptions(app, c);
   addCombinerOptions(app, c);
+  addNetworkOptions(app, c);
   rgbd::addFrameSegmenterOptions(app, c.segmenter);
   addEvaluateOptions(app, c);
   try {
@@ -309,7 +353,8 @@ int main(int argc, char** argv) {
   if (std::getenv("RGBD_TRAIN_DEBUG")) spdlog::set_level(spdlog::level::debug);
   try {
     if (!c.evaluate_model.empty()) {
-      t::EvaluationOptions eo{c.evaluate_terms, c.evaluate_threshold, c.trainer.min_segment_side, c.per_frame};
+      t::EvaluationOptions eo{c.evaluate_terms, c.evaluate_threshold, c.trainer.min_segment_side, c.per_frame,
+                              c.network, c.dnn_config};
       t::evaluateModel(c.evaluate_model, c.evaluate_dirs, c.segmenter.load(), eo);
       return 0;
     }

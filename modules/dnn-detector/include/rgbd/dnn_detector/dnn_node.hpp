@@ -7,24 +7,11 @@
 #include <memory>
 #include <string>
 
+#include "rgbd/dnn_detector/options.hpp"
 #include "rgbd/dnn_detector/segment_evidence.hpp"
 #include "rgbd/lcm_node.hpp"
 
 namespace rgbd {
-
-inline constexpr const char* kEvidenceChannel = "RGBD_EVIDENCE";
-
-struct DnnNodeOptions {
-  std::string frame_channel = kFrameChannel;        ///< input, rgbd::frame_t
-  std::string segments_channel = kSegmentsChannel;  ///< input, rgbd::segment_list_t
-  std::string evidence_channel = kEvidenceChannel;  ///< output, rgbd::segment_evidence_list_t
-  int join_frames = 8;                              ///< frames kept waiting for their segments, 1..256
-};
-
-/// --frame-channel, --segments-channel, --evidence-channel, --join-frames.
-void addDnnNodeOptions(CLI::App& app, DnnNodeOptions& options);
-/// --network, --crop-px, --context, --min-points, --min-side, --max-segments, --min-iou, --batch, --threads.
-void addEvidenceOptions(CLI::App& app, dnn::EvidenceParams& params);
 
 class DnnNode {
  public:

@@ -22,7 +22,7 @@ struct EvidenceParams {
   int min_crop_px = 32;       ///< crops are at least this many frame pixels wide
   int min_points = 100;       ///< segments of fewer cloud points are not looked at
   int min_side_px = 12;       ///< nor those whose box (inside the frame) is thinner than this (pixels)
-  int max_segments = 12;      ///< at most this many a frame: those whose largest extent is nearest 0.3 m first
+  int max_segments = 8;       ///< at most this many a frame: those nearest a backpack's size first (two largest extents)
   double min_iou = 0.3;       ///< a network box speaks for a segment when it overlaps the segment's box this much
   int batch = 4;              ///< crops per forward pass
   int threads = 1;            ///< OpenCV threads for the forward pass

@@ -30,7 +30,7 @@ struct DetectorNodeOptions {
   int join_frames = 8;    ///< frames kept waiting for their segments (also their LCM queue), 1..256
   int join_segments = 2;  ///< segment lists kept waiting for their frame, 1..256
   std::string evidence_channel = "RGBD_EVIDENCE";  ///< input, rgbd::segment_evidence_list_t ("" = none)
-  double evidence_wait_ms = 60;   ///< a joined frame waits this long for its evidence (0 = never waits)
+  double evidence_wait_ms = 50;   ///< a joined frame waits this long for its evidence (0 = never waits)
   double evidence_alive_s = 2;    ///< the network counts as alive this long after its last evidence
 };
 

@@ -21,8 +21,8 @@
 //    calibration frames' real segments;
 //  - a combination of the terms and a threshold on it, one per subset of terms (for the
 //    ablation), learned on calibration frames: either logistic (the weighted sum of the terms
-//    above) or a forest over the terms' raw features (segment_forest.hpp). A segment the network
-//    did not look at is scored by the combiner of the same terms without the network's.
+//    above) or a forest over the terms' raw features (segment_forest.hpp). In a frame without the
+//    network's evidence the combiner of the same terms without the network's scores.
 // The model (templates, background statistics, terms, weights, thresholds) is a JSON
 // file written by rgbd-train-detector.
 #include <Eigen/Core>
@@ -255,9 +255,9 @@ class Scorer {
   /// True when `evidence` is what the model's network term was trained on (its features string).
   bool scores(const NetworkEvidence& evidence) const;
   /// Every segment with a usable box (min side >= min_segment_side_px pixels after clipping) and at
-  /// least the model's min_segment_points. With network terms, the segments the evidence covers
-  /// get them (combiner()); the others, and all of them without evidence (or with evidence the
-  /// model does not score), are scored by fallback().
+  /// least the model's min_segment_points. With network terms and evidence the model scores, the
+  /// segments the evidence covers are scored by combiner() and the others are not candidates (logit
+  /// -1e300: the network looked at the bag-sized ones); without such evidence, all by fallback().
   std::vector<SegmentScore> score(const cv::Mat& color, const Segmentation& segmentation,
                                   const NetworkEvidence* evidence = nullptr) const;
   /// The best z of the templates for one box (the HOG term alone).

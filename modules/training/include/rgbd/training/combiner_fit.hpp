@@ -24,12 +24,20 @@ struct SegmentSample {
   /// What the forest combiner sees of the segment (whitened::describe at calibration; its z and
   /// margin are taken from `hog` and `margin` above, which the third pass may update).
   whitened::SegmentDescription segment;
+  /// dnn-detector's evidence of the segment, when its frame came with it and the network looked at
+  /// it: the class scores' log-odds in `net` (its `embedding` is the embedding model's cross-fitted
+  /// logit, set by the trainer's fourth pass) and the embedding itself.
+  bool has_evidence = false;
+  whitened::NetworkFeatures net;
+  std::vector<float> embedding;
 };
 
 struct FrameInfo {
   bool labelled = false;
   bool real = false;  ///< a real (or composite) frame, not a generated one
   int group = 0;      ///< frames of one scene share a group (held-out folds keep a group together)
+  bool evidence = false;  ///< the frame came with the network's evidence
+  std::string photo;      ///< the real photo of its object ("" = none known)
   int photo_fold = -1;  ///< Trainer's photo_folds: the fold of the frame's photo (-1 = none)
 };
 

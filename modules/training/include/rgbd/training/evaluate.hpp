@@ -10,10 +10,13 @@
 namespace rgbd::training {
 
 struct EvaluationOptions {
-  std::string terms = "hog,shape,colour";  ///< as hog-detector --whitened-terms
+  std::string terms = "auto";              ///< as hog-detector --whitened-terms
   double threshold = -1;                   ///< < 0: the model's
   int min_side_px = 0;                     ///< as hog-detector --whitened-min-side
   bool per_frame = false;                  ///< also print each frame's best hypothesis and the best on the object
+  /// With network terms: the network ("" = dnn-detector's YAML's, else the build's; "off" = none) and
+  /// dnn-detector's YAML ("" = config/dnn-detector.yaml); the evidence is made as the node makes it.
+  std::string network, dnn_config;
 };
 
 struct EvaluationTotals {
@@ -24,6 +27,7 @@ struct EvaluationTotals {
   int fp = 0;           ///< detections outside every label, all frames
   int frames = 0;
   double cpu_ms = 0;    ///< detection only (not segmentation), all frames
+  double network_ms = 0;  ///< the network's evidence, all frames (0 without network terms)
   double threshold = 0; ///< the threshold used
   double foundFraction() const { return labelled ? double(found) / labelled : 0.0; }
   double falsePositivesPerEmptyFrame() const { return bagless ? double(fp_bagless) / bagless : 0.0; }

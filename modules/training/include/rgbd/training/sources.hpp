@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rgbd/pipeline/frame_segmenter.hpp"
+#include "rgbd/dnn_detector/segment_evidence.hpp"
 #include "rgbd/training/trainer.hpp"
 
 namespace rgbd::training {
@@ -27,16 +28,18 @@ struct GeneratedScenes {
 /// With `negatives`, also each frame's segments that are not a bag as negative windows (the rooms' clutter).
 int addGeneratedTemplateFrames(Trainer& trainer, const GeneratedScenes& scenes, int background_every,
                                FrameSegmenter* negatives = nullptr);
-/// Second pass over generated scenes. Returns the frames added.
-int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes);
+/// Second pass over generated scenes. Returns the frames added. `evidence`: the network's, made for
+/// each frame as dnn-detector would (nullptr = none).
+int addGeneratedCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const GeneratedScenes& scenes,
+                                  dnn::EvidenceExtractor* evidence = nullptr);
 
 /// A sequence folder (it has rgb.txt) as itself; a folder of sequence folders as those, in name
 /// order (e.g. rgbd-composite's output). Throws std::runtime_error when it is neither.
 std::vector<std::string> expandSequenceFolders(const std::string& path);
 
-/// Per frame of a sequence folder, the photo its object was cut from: the instance of
+/// Per frame of a sequence folder, the photo its object was cut from: a COCO instance of
 /// rgbd-composite's composites.csv without its annotation id ("cocomini_000000107438_1824141" ->
-/// "cocomini_000000107438"); "" for a bare frame. No composites.csv: `frames` empty names. Throws
+/// "cocomini_000000107438"), any other (a 32-px photo, a prototype) as it is; "" for a bare frame. No composites.csv: `frames` empty names. Throws
 /// std::runtime_error naming the file when it has another number of rows than `frames`.
 std::vector<std::string> compositePhotos(const std::string& folder, size_t frames);
 
@@ -49,7 +52,8 @@ void addFolderTemplateFrames(Trainer& trainer, const std::string& folder, bool f
                              FrameSegmenter* negatives = nullptr);
 /// Second pass over a sequence folder (real frames), each tagged with its photo (compositePhotos).
 /// Returns the frames added.
-int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder);
+int addFolderCalibrationFrames(Trainer& trainer, FrameSegmenter& segmenter, const std::string& folder,
+                               dnn::EvidenceExtractor* evidence = nullptr);
 
 /// An object in a photo: its box and, when there is one, its mask (255 = the object).
 struct PhotoBox {

@@ -28,6 +28,7 @@
 #include "rgbd/frame_codec.hpp"
 #include "rgbd/hog_detector/prototype.hpp"
 #include "rgbd/hog_detector/whitened.hpp"
+#include "rgbd/network_evidence.hpp"
 #include "rgbd/segmentation.hpp"
 #include "rgbd/training/combiner_fit.hpp"
 #include "rgbd/training/forest_fit.hpp"
@@ -71,6 +72,16 @@ struct TrainerOptions {
   /// is from a photo the model never saw, and the calibration's own photos score higher than those
   /// (the threshold comes out too high: docs/RESULTS.md, session 17). 0 = off: the model's own terms.
   int photo_folds = 0;
+  /// The network's terms (issue #32), when the calibration frames come with dnn-detector's evidence:
+  /// how it was made (EvidenceExtractor::features(), "" = no network term), the ridge of the
+  /// embedding's logistic model (on standardised values) and its cross-fitting folds (K x K: by
+  /// scene and by photo, so that a segment's embedding logit comes from a model that saw neither).
+  std::string network_features;
+  double network_ridge = 300;
+  int network_folds = 5;
+  /// The terms that decide by default (Model::default_terms): "auto" = all, the network's too when
+  /// there is a network term.
+  std::string default_terms = "auto";
 };
 
 /// Counts of what the trainer has seen (they go into the model's `training` record).
@@ -81,6 +92,7 @@ struct TrainerCounts {
   int bag_segments = 0, other_segments = 0;
   int64_t photo_colour_pixels = 0;
   int calib_cross_fitted = 0;  ///< photo_folds: calibration frames scored without their photo's positives
+  int calib_evidence_frames = 0, evidence_segments = 0;  ///< calibration frames and segments with the network's evidence
 };
 
 class Trainer {
@@ -111,8 +123,11 @@ class Trainer {
   /// `scene`: frames of one scene (a sequence folder, a generated room) share it, so that the
   /// forest's held-out folds keep them together; empty = a scene of its own. `photo`: the real photo
   /// of the frame's object ("" = none known); with photo_folds, the frame is scored without it.
+  /// `evidence`: dnn-detector's for the frame (nullptr = none; its features must be
+  /// options.network_features).
   void addCalibrationFrame(const cv::Mat& color, const Segmentation& segmentation, const std::vector<cv::Rect>& labels,
-                           bool real, const std::string& scene = {}, const std::string& photo = {});
+                           bool real, const std::string& scene = {}, const std::string& photo = {},
+                           const NetworkEvidence* evidence = nullptr);
   /// Pixels of a photo's object (mask != 0) as extra bag colour (RGB image); `photo` as for addPositives.
   void addColourExamples(const cv::Mat& color, const cv::Mat& mask, const std::string& photo = {});
 
@@ -135,6 +150,11 @@ class Trainer {
 
  private:
   void fitTerms();
+  /// Fourth pass: the embedding's model (cross-fitted for the calibration) and the combiners with
+  /// the network's terms; nothing without evidence.
+  void fitNetworkTerm(nlohmann::json& subsets);
+  std::vector<double> crossFittedEmbeddingLogits() const;
+  whitened::Combiner fitNetworkCombiner(int terms, nlohmann::json& subsets) const;
   void fitCombiners(nlohmann::json& subsets);
   whitened::Combiner fitCombiner(int terms, nlohmann::json& subsets) const;
   /// The combiner with its threshold and calibration figures (also logged and added to `subsets`).
